@@ -1,0 +1,47 @@
+// offline_mapper: maps a recorded bag directly (no roscore) with a chosen pipeline, as fast as the
+// CPU allows, and writes the output folder every pipeline shares:
+//   map.pgm + map.yaml   map_server format (trinary)
+//   trajectory.tum       the final estimate of the base_link pose at every scan used
+//   stats.json           wall and CPU seconds, peak memory, scans used and dropped by reason, map agreement
+//   map.png              the map with the trajectory drawn
+#pragma once
+
+#include "sar_slam/core/common/status.h"
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace sar_slam::ros_bridge {
+
+struct OfflineMapperOptions {
+  std::string bag;
+  std::string pipeline = "odometry";
+  std::string out_dir;
+  std::string config;  ///< optional YAML with the pipeline's options; "" = defaults
+  std::uint64_t seed = 0;
+  std::string scan_topic;   ///< "" = node_constants' /scan
+  std::string odom_frame;   ///< "" = odom
+  std::string base_frame;   ///< "" = base_link
+  bool progress = false;    ///< draw a progress bar on stderr
+};
+
+struct OfflineMapperReport {
+  std::size_t scans_read = 0;
+  std::size_t scans_used = 0;
+  std::map<std::string, std::size_t> dropped;  ///< reason -> count
+  std::size_t tf_messages = 0;
+  std::size_t tf_rejected = 0;  ///< transforms tf2 refused (bad stamps, empty frames)
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;
+  double peak_memory_mb = 0.0;
+  double map_agreement = 0.0;   ///< see core/eval/map_agreement.h
+  std::size_t agreement_endpoints = 0;
+  double bag_seconds = 0.0;     ///< recorded duration of the scans used
+};
+
+/// Runs the whole job. @return the report, or the reason nothing could be written (unreadable bag,
+/// bad config, unknown pipeline, no usable scan, output folder not writable).
+core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& options);
+
+}  // namespace sar_slam::ros_bridge
