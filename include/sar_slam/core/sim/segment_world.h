@@ -1,0 +1,62 @@
+// A planar world of wall segments and a laser range finder cast against it. The first brick of the
+// simulator: exact ranges (before noise) make analytic oracles possible in tests.
+#pragma once
+
+#include "sar_slam/core/geometry/pose2d.h"
+#include "sar_slam/core/sensors/laser_scan.h"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace sar_slam::core {
+
+struct Segment {
+  Eigen::Vector2d a;
+  Eigen::Vector2d b;
+};
+
+class SegmentWorld {
+ public:
+  void AddWall(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { segments_.push_back({a, b}); }
+  /// An axis-aligned box (four walls) with corners lo and hi.
+  void AddBox(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+  /// A closed polygon of walls through `corners` (the last joins the first).
+  void AddPolygon(const std::vector<Eigen::Vector2d>& corners);
+
+  /// Distance from `origin` along the unit direction at `angle` to the nearest wall, if one is
+  /// closer than `max_range`.
+  std::optional<double> CastRay(const Eigen::Vector2d& origin, double angle, double max_range) const;
+
+  const std::vector<Segment>& segments() const { return segments_; }
+
+ private:
+  std::vector<Segment> segments_;
+};
+
+/// A laser range finder's geometry and error model.
+struct LaserProfile {
+  std::string name;
+  double angle_min = 0.0;        ///< rad
+  double angle_increment = 0.0;  ///< rad
+  int beams = 0;
+  double range_min = 0.0;  ///< m
+  double range_max = 0.0;  ///< m
+  double scan_time = 0.1;  ///< s per revolution
+  double range_noise_fraction = 0.0;  ///< standard deviation as a fraction of the range
+
+  /// Hokuyo URG-04LX: 240 deg over 683 steps of 0.3515625 deg (360/1024), 0.02-5.6 m, 10 Hz, ~1 %.
+  static LaserProfile HokuyoUrg04lx();
+  /// SICK LMS200: 180 deg, 181 or 361 beams, up to 80 m.
+  static LaserProfile SickLms200(int beams);
+};
+
+/// The scan the profile measures at `sensor_pose`. A beam that hits nothing within range_max reads
+/// +inf (REP-117); noise is Gaussian in range, drawn from `rng` (null: no noise).
+LaserScan SimulateScan(const SegmentWorld& world, const Pose2D& sensor_pose, const LaserProfile& profile,
+                       double stamp, std::mt19937_64* rng);
+
+}  // namespace sar_slam::core
