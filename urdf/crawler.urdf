@@ -5,9 +5,9 @@
   body) and a Bumblebee2 stereo camera on the front of the deck below it. Plain URDF, no xacro.
 
   Frames follow REP-105 / REP-120:
-    base_footprint  on the ground under the centre of the tracks (root; z = 0 is the floor);
-    base_link       the centre of the track sprockets, 0.085 m up (the sprocket radius): the
-                    skid-steer's centre of rotation;
+    base_link       the root: the centre of the track sprockets, 0.085 m above the floor (the
+                    sprocket radius), the skid-steer's centre of rotation;
+    base_footprint  straight below base_link on the floor (z = 0 is the ground);
     base_laser      the URG-04LX's scan plane centre;
     stereo_link     the camera body (x forward, REP-103 body convention);
     stereo_{left,right}_optical_frame  REP-103 optical convention (z forward, x right, y down).
@@ -27,17 +27,30 @@
   <material name="mast_grey"><color rgba="0.40 0.40 0.42 1.0"/></material>
   <material name="camera_grey"><color rgba="0.55 0.55 0.55 1.0"/></material>
 
+  <!-- base_link is a pure frame: KDL (robot_state_publisher) cannot give the root link an
+       inertia, so the body hangs below it as `chassis`, coincident with base_link. -->
+  <link name="base_link"/>
+
+  <joint name="chassis_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="chassis"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+
+  <!-- REP-120's base_footprint: base_link's projection onto the floor. It hangs below base_link
+       (rather than being the root) because the odometry sources and carmen_to_bag publish
+       odom->base_link (REP-105); a root above base_link would give base_link two parents. -->
   <link name="base_footprint"/>
 
   <joint name="base_footprint_joint" type="fixed">
-    <parent link="base_footprint"/>
-    <child link="base_link"/>
-    <origin xyz="0 0 0.085" rpy="0 0 0"/>
+    <parent link="base_link"/>
+    <child link="base_footprint"/>
+    <origin xyz="0 0 -0.085" rpy="0 0 0"/>
   </joint>
 
   <!-- Hull from 0.05 m to 0.19 m above the floor, plus the laser mast (0.015 m radius) from the
        deck up to the URG's base at 0.35 - 0.045 = 0.305 m. -->
-  <link name="base_link">
+  <link name="chassis">
     <visual>
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
       <geometry><box size="0.52 0.29 0.14"/></geometry>

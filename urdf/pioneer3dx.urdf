@@ -4,9 +4,9 @@
   stereo camera on top of the laser. Plain URDF, no xacro (Debian ships none).
 
   Frames follow REP-105 / REP-120:
-    base_footprint  on the ground under the drive axle (root; z = 0 is the floor);
-    base_link       the drive axle's midpoint, 0.0975 m up (the wheel radius): the centre of
-                    rotation of the differential drive;
+    base_link       the root: the drive axle's midpoint, 0.0975 m above the floor (the wheel
+                    radius), the centre of rotation of the differential drive;
+    base_footprint  straight below base_link on the floor (z = 0 is the ground);
     base_laser      the LMS200's scan plane centre;
     stereo_link     the camera body (x forward, REP-103 body convention);
     stereo_{left,right}_optical_frame  REP-103 optical convention (z forward, x right, y down).
@@ -28,18 +28,31 @@
   <material name="sick_blue"><color rgba="0.10 0.25 0.60 1.0"/></material>
   <material name="camera_grey"><color rgba="0.55 0.55 0.55 1.0"/></material>
 
+  <!-- base_link is a pure frame: KDL (robot_state_publisher) cannot give the root link an
+       inertia, so the body hangs below it as `chassis`, coincident with base_link. -->
+  <link name="base_link"/>
+
+  <joint name="chassis_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="chassis"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+
+  <!-- REP-120's base_footprint: base_link's projection onto the floor. It hangs below base_link
+       (rather than being the root) because the odometry sources and carmen_to_bag publish
+       odom->base_link (REP-105); a root above base_link would give base_link two parents. -->
   <link name="base_footprint"/>
 
   <joint name="base_footprint_joint" type="fixed">
-    <parent link="base_footprint"/>
-    <child link="base_link"/>
-    <origin xyz="0 0 0.0975" rpy="0 0 0"/>
+    <parent link="base_link"/>
+    <child link="base_footprint"/>
+    <origin xyz="0 0 -0.0975" rpy="0 0 0"/>
   </joint>
 
   <!-- Chassis: 0.28 m wide, between the 0.0475 m tyres on the 0.33 m axle; 0.06 m ground
        clearance up to the 0.237 m top deck. The drive axle sits 0.04 m ahead of the body's
        centre; the caster trails behind. -->
-  <link name="base_link">
+  <link name="chassis">
     <visual>
       <origin xyz="-0.04 0 0.051" rpy="0 0 0"/>
       <geometry><box size="0.455 0.28 0.177"/></geometry>

@@ -61,13 +61,14 @@ struct Bounds {
   Eigen::Vector3d Size() const { return max - min; }
 };
 
-/// Axis-aligned bounds, in the root frame, of the collision geometry of `link` (exact for boxes,
-/// spheres and cylinders in any orientation). Meshes are not used by the shipped robots.
+/// Axis-aligned bounds, in base_footprint (z = 0 is the floor), of the collision geometry of `link`
+/// (exact for boxes, spheres and cylinders in any orientation). The shipped robots use no meshes.
 Bounds CollisionBounds(const urdf::ModelInterface& model, const std::string& link_name) {
   Bounds bounds;
   const urdf::LinkConstSharedPtr link = model.getLink(link_name);
   for (const urdf::CollisionSharedPtr& collision : link->collision_array) {
-    const Eigen::Isometry3d pose = PoseInRoot(model, link_name) * ToIsometry(collision->origin);
+    const Eigen::Isometry3d pose =
+        Relative(model, "base_footprint", link_name) * ToIsometry(collision->origin);
     const Eigen::Matrix3d r = pose.linear();
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
     if (auto box = std::dynamic_pointer_cast<urdf::Box>(collision->geometry)) {
@@ -138,16 +139,18 @@ class RobotDescriptionTest : public ::testing::TestWithParam<std::string> {
   urdf::ModelInterfaceSharedPtr model_;
 };
 
-TEST_P(RobotDescriptionTest, RootIsBaseFootprintWithBaseLinkAboveIt) {
+TEST_P(RobotDescriptionTest, RootIsBaseLinkWithBaseFootprintOnTheFloorBelowIt) {
+  // base_link is the root because odometry publishes odom->base_link (REP-105): a link above it
+  // in the URDF would give base_link a second parent in tf.
   ASSERT_NE(model_->getRoot(), nullptr);
-  EXPECT_EQ(model_->getRoot()->name, "base_footprint");
-  const urdf::LinkConstSharedPtr base_link = model_->getLink("base_link");
-  ASSERT_NE(base_link, nullptr);
-  ASSERT_NE(base_link->parent_joint, nullptr);
-  EXPECT_EQ(base_link->parent_joint->parent_link_name, "base_footprint");
-  EXPECT_EQ(base_link->parent_joint->type, urdf::Joint::FIXED);
+  EXPECT_EQ(model_->getRoot()->name, "base_link");
+  const urdf::LinkConstSharedPtr footprint = model_->getLink("base_footprint");
+  ASSERT_NE(footprint, nullptr);
+  ASSERT_NE(footprint->parent_joint, nullptr);
+  EXPECT_EQ(footprint->parent_joint->parent_link_name, "base_link");
+  EXPECT_EQ(footprint->parent_joint->type, urdf::Joint::FIXED);
   // REP-120: base_footprint is base_link's projection onto the floor: straight below, no rotation.
-  const Eigen::Isometry3d base = PoseInRoot(*model_, "base_link");
+  const Eigen::Isometry3d base = Relative(*model_, "base_footprint", "base_link");
   EXPECT_EQ(base.translation().x(), 0.0);
   EXPECT_EQ(base.translation().y(), 0.0);
   EXPECT_GT(base.translation().z(), 0.0);
@@ -174,8 +177,8 @@ TEST_P(RobotDescriptionTest, LaserIsLevelAndAtTheFront) {
   EXPECT_TRUE(RotationIsNearly(laser.linear(), Eigen::Matrix3d::Identity(), 0.0));
   // Nothing of the robot itself rises into the scan plane in front of the laser, or the laser
   // would see the robot.
-  EXPECT_LT(CollisionBounds(*model_, "base_link").max.z(),
-            PoseInRoot(*model_, "base_laser").translation().z());
+  EXPECT_LT(CollisionBounds(*model_, "chassis").max.z(),
+            Relative(*model_, "base_footprint", "base_laser").translation().z());
 }
 
 TEST_P(RobotDescriptionTest, OpticalFramesFollowRep103) {
@@ -209,8 +212,8 @@ TEST_P(RobotDescriptionTest, EveryBodyHasAPhysicalInertia) {
   int bodies = 0;
   for (const auto& [name, link] : model_->links_) {
     if (link->collision_array.empty()) {
-      // A pure frame (base_footprint, the optical frames) has no geometry and no mass; KDL and
-      // robot_state_publisher warn about an inertia on the root.
+      // A pure frame (base_link, base_footprint, the optical frames) has no geometry and no
+      // mass: KDL refuses an inertia on the root.
       EXPECT_TRUE(link->visual_array.empty()) << name << " is drawn but cannot collide";
       EXPECT_EQ(link->inertial, nullptr) << name << " is a frame but has an inertia";
       continue;
@@ -260,7 +263,7 @@ TEST(Pioneer3dxDescription, MatchesTheSpecSheet) {
   EXPECT_TRUE(VectorIsNearly(right, Eigen::Vector3d(0.0, -0.165, 0.0), kExact));
   // Body: 0.455 m long, top deck 0.237 m above the floor; over the wheels 0.3775 m wide (the spec
   // sheet's 0.381 m includes the hub caps).
-  const Bounds body = CollisionBounds(*model, "base_link");
+  const Bounds body = CollisionBounds(*model, "chassis");
   EXPECT_NEAR(body.Size().x(), 0.455, kExact);
   EXPECT_NEAR(body.max.z(), 0.237, kExact);
   const Bounds all = RobotBounds(*model);
@@ -273,7 +276,7 @@ TEST(Pioneer3dxDescription, MatchesTheSpecSheet) {
 TEST(CrawlerDescription, LaserIsThirtyFiveCentimetresAboveTheFloor) {
   const auto model = LoadRobot("crawler");
   ASSERT_NE(model, nullptr);
-  EXPECT_NEAR(PoseInRoot(*model, "base_laser").translation().z(), 0.35, 0.02);
+  EXPECT_NEAR(Relative(*model, "base_footprint", "base_laser").translation().z(), 0.35, 0.02);
   // The footprint of the tracked base: 0.6 m long and 0.45 m wide over the tracks.
   const Bounds all = RobotBounds(*model);
   EXPECT_NEAR(all.Size().x(), 0.6, kExact);
