@@ -1,7 +1,9 @@
 #include "sar_slam/core/sim/segment_world.h"
+#include "sar_slam/core/sim/drive.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace sar_slam::core {
@@ -51,6 +53,50 @@ TEST(SimulateScan, SeededNoiseIsReproducible) {
   std::mt19937_64 a(11), b(11);
   const LaserProfile urg = LaserProfile::HokuyoUrg04lx();
   EXPECT_EQ(SimulateScan(world, Pose2D(), urg, 0.0, &a).ranges, SimulateScan(world, Pose2D(), urg, 0.0, &b).ranges);
+}
+
+}  // namespace
+}  // namespace sar_slam::core
+
+namespace sar_slam::core {
+namespace {
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Segment& s) {
+  const Eigen::Vector2d e = s.b - s.a;
+  const double t = std::clamp((p - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+  return (s.a + t * e - p).norm();
+}
+
+TEST(DriveWaypoints, DemoRouteIsDrivenWithoutTouchingAWall) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions options;
+  const std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 100.0, options);
+  ASSERT_GT(frames.size(), 100u);
+  // It reached the last waypoint (the bound on frames was not what stopped it).
+  EXPECT_LT((frames.back().truth.translation() - demo.waypoints.back()).norm(), options.waypoint_tolerance + 0.06);
+  double closest = 1e9;
+  for (const DriveFrame& f : frames) {
+    for (const Segment& s : demo.world.segments()) closest = std::min(closest, DistanceToSegment(f.truth.translation(), s));
+  }
+  EXPECT_GT(closest, 0.35) << "the robot (radius ~0.25 m) came within " << closest << " m of a wall";
+  // Stamps advance at the rate; odometry drifts away from the truth but not wildly.
+  EXPECT_NEAR(frames[1].stamp - frames[0].stamp, 0.1, 1e-12);
+  EXPECT_NEAR(frames.back().stamp, 100.0 + 0.1 * static_cast<double>(frames.size() - 1), 1e-9);
+  const double drift = (frames.back().odom.translation() - frames.back().truth.translation()).norm();
+  EXPECT_GT(drift, 0.1);
+  EXPECT_LT(drift, 5.0);
+}
+
+TEST(DriftOdometry, NoDriftFollowsTheTruth) {
+  std::mt19937_64 rng(5);
+  const OdometryDrift none{0.0, 0.0, 0.0, 0.0, 0.0};
+  const Pose2D p = DriftOdometry(Pose2D(), {1.0, 0.5}, none, rng);
+  const Pose2D q = IntegrateArc(Pose2D(), {1.0, 0.5});
+  EXPECT_DOUBLE_EQ(p.x, q.x);
+  EXPECT_DOUBLE_EQ(p.theta, q.theta);
+  // Heading bias alone: 1 m straight gives exactly the bias in heading.
+  const OdometryDrift bias{0.0, 0.01, 0.0, 0.0, 0.0};
+  EXPECT_NEAR(DriftOdometry(Pose2D(), {1.0, 0.0}, bias, rng).theta, 0.01, 1e-15);
 }
 
 }  // namespace
