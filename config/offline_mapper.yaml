@@ -1,0 +1,32 @@
+# offline_mapper --config: options of the mapping pipelines.
+#   scripts/run offline_mapper --bag BAG --pipeline odometry --out DIR --config config/offline_mapper.yaml
+# Every key is checked at start-up: a value out of range, of the wrong type or a misspelt name is
+# an error naming the key. The values below are the defaults (core/grid/grid_options.h); a key left
+# out keeps its default.
+
+# The log-odds occupancy grid (every pipeline that builds a grid).
+grid:
+  # Cell size in metres (0, 10].
+  resolution: 0.05
+  # false: the bounds grow as the robot explores. true: the grid is fixed to width_m x height_m
+  # with the lower-left corner of cell (0, 0) at (origin_x, origin_y); updates outside are dropped.
+  fixed_size: false
+  width_m: 100.0
+  height_m: 100.0
+  origin_x: -50.0
+  origin_y: -50.0
+  # Log-odds added to the end cell of a hit (p = 0.7) and to every cell a beam passes through
+  # (p = 0.4); hit > 0 > miss.
+  log_odds_hit: 0.85
+  log_odds_miss: -0.4
+  # Clamps of a cell's log-odds (p = 0.0067 and 0.9933), so a cell can change when the world does.
+  log_odds_min: -5.0
+  log_odds_max: 5.0
+  # Free space along a no-return beam (+inf, REP-117) is cleared only up to this distance in
+  # metres, 0 = not at all: a no-return reading only says nothing was within range.
+  no_return_clear_distance: 4.0
+  # Hits farther than this (metres) are treated as no-return beams; 0 = each scan's range_max.
+  max_usable_range: 0.0
+  # map_server thresholds on a cell's occupancy probability: occupied above, free below.
+  occupied_threshold: 0.65
+  free_threshold: 0.196

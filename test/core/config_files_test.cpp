@@ -1,0 +1,99 @@
+// Every shipped config/*.yaml is loaded and validated against the options of the program that
+// reads it (cartographer_ros configuration_files_test): a new config file must be registered in
+// kConfigLoaders, or this test fails.
+#include "sar_slam/core/common/params.h"
+#include "sar_slam/core/grid/grid_options.h"
+
+#include "../support/datasets.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sar_slam::core {
+namespace {
+
+using ConfigLoader = std::function<Status(const ParamMap&)>;
+
+// Options of the sections `section -> loader` together, with keys outside every section rejected.
+Status LoadSections(const ParamMap& params,
+                    const std::vector<std::pair<std::string, std::function<Status(const ParamMap&)>>>& sections) {
+  Status status;
+  std::vector<std::string> names;
+  for (const auto& [name, load] : sections) {
+    status.Add(load(params));
+    names.push_back(name);
+  }
+  status.Add(RejectKeysOutside(params, names));
+  return status;
+}
+
+template <typename Options>
+Status Section(const ParamMap& params, const std::string& prefix) {
+  Result<Options> options = LoadOptions<Options>(params, prefix);
+  return options.ok() ? Status::Ok() : options.status();
+}
+
+// File name in config/ -> how the program that reads it loads it.
+const std::map<std::string, ConfigLoader>& ConfigLoaders() {
+  static const std::map<std::string, ConfigLoader> loaders = {
+      // offline_mapper --config: the odometry pipeline reads the grid section.
+      {"offline_mapper.yaml",
+       [](const ParamMap& params) {
+         return LoadSections(params, {{"grid", [](const ParamMap& p) { return Section<GridOptions>(p, "grid"); }}});
+       }},
+  };
+  return loaders;
+}
+
+std::vector<std::string> ShippedYamlFiles() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(test::SourcePath("config"))) {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().filename());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(ConfigFiles, EveryShippedYamlLoadsAndValidates) {
+  const std::vector<std::string> names = ShippedYamlFiles();
+  ASSERT_FALSE(names.empty()) << "no config/*.yaml found under " << test::SourcePath("config");
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const auto loader = ConfigLoaders().find(name);
+    if (loader == ConfigLoaders().end()) {
+      ADD_FAILURE() << "config/" << name << " has no loader: register it in ConfigLoaders() of " << __FILE__;
+      continue;
+    }
+    Result<ParamMap> params = LoadParamFile(test::SourcePath("config/" + name));
+    ASSERT_TRUE(params.ok()) << params.error();
+    EXPECT_FALSE(params.value().empty()) << "config/" << name << " sets nothing";
+    const Status status = loader->second(params.value());
+    EXPECT_TRUE(status.ok()) << "config/" << name << ":\n" << status.message();
+  }
+}
+
+TEST(ConfigFiles, EveryRegisteredLoaderHasItsFile) {
+  const std::vector<std::string> names = ShippedYamlFiles();
+  for (const auto& [name, loader] : ConfigLoaders()) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << "config/" << name << " is registered but missing";
+  }
+}
+
+// The loaders are strict: a misspelt key or section in a shipped file would fail the test above.
+TEST(ConfigFiles, OfflineMapperLoaderRejectsMisspeltKeysAndSections) {
+  ParamMap params;
+  params.Set("grid/resolutoin", 0.05);
+  params.Set("gird/resolution", 0.05);
+  EXPECT_EQ(ConfigLoaders().at("offline_mapper.yaml")(params).problems(),
+            (std::vector<std::string>{"unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)",
+                                      "unknown parameter 'gird/resolution' (did you mean 'grid/resolution'?)"}));
+}
+
+}  // namespace
+}  // namespace sar_slam::core
