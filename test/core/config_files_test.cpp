@@ -1,8 +1,8 @@
 // Every shipped config/*.yaml is loaded and validated against the options of the program that
 // reads it (cartographer_ros configuration_files_test): a new config file must be registered in
-// kConfigLoaders, or this test fails.
+// ConfigLoaders(), or this test fails.
 #include "sar_slam/core/common/params.h"
-#include "sar_slam/core/grid/grid_options.h"
+#include "sar_slam/core/mapping/pipeline_factory.h"
 
 #include "../support/datasets.h"
 
@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,32 +21,19 @@ namespace {
 
 using ConfigLoader = std::function<Status(const ParamMap&)>;
 
-// Options of the sections `section -> loader` together, with keys outside every section rejected.
-Status LoadSections(const ParamMap& params,
-                    const std::vector<std::pair<std::string, std::function<Status(const ParamMap&)>>>& sections) {
-  Status status;
-  std::vector<std::string> names;
-  for (const auto& [name, load] : sections) {
-    status.Add(load(params));
-    names.push_back(name);
-  }
-  status.Add(RejectKeysOutside(params, names));
-  return status;
-}
-
-template <typename Options>
-Status Section(const ParamMap& params, const std::string& prefix) {
-  Result<Options> options = LoadOptions<Options>(params, prefix);
-  return options.ok() ? Status::Ok() : options.status();
-}
-
 // File name in config/ -> how the program that reads it loads it.
 const std::map<std::string, ConfigLoader>& ConfigLoaders() {
   static const std::map<std::string, ConfigLoader> loaders = {
-      // offline_mapper --config: the odometry pipeline reads the grid section.
+      // offline_mapper --config: each pipeline is built from the whole file, as the tool does.
       {"offline_mapper.yaml",
        [](const ParamMap& params) {
-         return LoadSections(params, {{"grid", [](const ParamMap& p) { return Section<GridOptions>(p, "grid"); }}});
+         Status status;
+         for (const std::string& name : PipelineNames()) {
+           Result<std::shared_ptr<MappingPipeline>> pipeline = CreatePipeline(name, params, 0);
+           if (pipeline.ok()) continue;
+           for (const std::string& problem : pipeline.status().problems()) status.Add("pipeline " + name + ": " + problem);
+         }
+         return status;
        }},
   };
   return loaders;
@@ -91,8 +79,9 @@ TEST(ConfigFiles, OfflineMapperLoaderRejectsMisspeltKeysAndSections) {
   params.Set("grid/resolutoin", 0.05);
   params.Set("gird/resolution", 0.05);
   EXPECT_EQ(ConfigLoaders().at("offline_mapper.yaml")(params).problems(),
-            (std::vector<std::string>{"unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)",
-                                      "unknown parameter 'gird/resolution' (did you mean 'grid/resolution'?)"}));
+            (std::vector<std::string>{
+                "pipeline odometry: unknown parameter 'gird/resolution' (did you mean 'grid/resolution'?)",
+                "pipeline odometry: unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)"}));
 }
 
 }  // namespace
