@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 
@@ -20,11 +19,11 @@ std::optional<T> Fail(std::string* error, const std::string& message) {
   return std::nullopt;
 }
 
+// The shortest text that reads back to `value` ("0.1", "2", "nan"), for error messages.
 std::string Describe(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+  char buffer[64];
+  const std::to_chars_result written = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, written.ptr);
 }
 
 // The double whose shortest decimal is the float's: 0.05f (resolution in MapMetaData) comes back as
@@ -372,6 +371,57 @@ std::optional<Stamped<core::MapData>> FromRosOccupancyGrid(const nav_msgs::Occup
   result.value.height = static_cast<int>(info.height);
   result.value.cells = msg.data;
   return result;
+}
+
+nav_msgs::OccupancyGrid ToRosOccupancyGrid(const core::OccupancyGrid& grid, double stamp, const std::string& frame_id) {
+  return ToRosOccupancyGrid(grid.ToMapData(), stamp, frame_id);
+}
+
+std::optional<core::OccupancyGrid> LogOddsGridFromRos(const nav_msgs::OccupancyGrid& msg,
+                                                      const core::GridOptions& model, std::string* error) {
+  using Result = core::OccupancyGrid;
+  const std::optional<Stamped<core::MapData>> map = FromRosOccupancyGrid(msg, error);
+  if (!map) return std::nullopt;
+  const core::MapData& data = map->value;
+  // The core grid's cells are aligned with the map frame; 1e-9 rad accepts a yaw written as a tiny
+  // rounding residue by a tool that composed rotations.
+  if (std::abs(data.origin.z()) > 1e-9) {
+    return Fail<Result>(error, "occupancy grid origin is rotated by " + Describe(data.origin.z()) +
+                                   " rad; the log-odds grid is axis-aligned and needs a yaw of 0");
+  }
+  if (data.width == 0 || data.height == 0) {
+    return Fail<Result>(error, "occupancy grid of " + std::to_string(data.width) + " x " +
+                                   std::to_string(data.height) + " cells is empty");
+  }
+  core::GridOptions options = model;
+  options.resolution = data.resolution;
+  options.fixed_size = true;
+  options.width_m = data.width * data.resolution;
+  options.height_m = data.height * data.resolution;
+  options.origin_x = data.origin.x();
+  options.origin_y = data.origin.y();
+  const core::Status status = options.Validate();
+  if (!status.ok()) return Fail<Result>(error, "occupancy grid as a log-odds grid: " + status.message());
+
+  core::OccupancyGrid grid(options);
+  if (grid.width() != data.width || grid.height() != data.height) {
+    return Fail<Result>(error, "occupancy grid of " + std::to_string(data.width) + " x " +
+                                   std::to_string(data.height) + " cells became " + std::to_string(grid.width()) +
+                                   " x " + std::to_string(grid.height()) + " at resolution " +
+                                   Describe(data.resolution));
+  }
+  for (int row = 0; row < data.height; ++row) {
+    for (int col = 0; col < data.width; ++col) {
+      const std::int8_t value = data.at(col, row);
+      if (value == core::kMapUnknown) continue;
+      // Update adds to a zero log-odds and clamps, so the extremes land on log_odds_min/max.
+      const double log_odds = value == core::kMapFree       ? options.log_odds_min
+                              : value == core::kMapOccupied ? options.log_odds_max
+                                                            : std::log(value / (100.0 - value));
+      grid.Update(core::CellIndex(col, row), static_cast<float>(log_odds));
+    }
+  }
+  return grid;
 }
 
 }  // namespace sar_slam::ros_bridge

@@ -17,6 +17,7 @@ TEST(MsgConversionTime, MicrosecondStampsAtTheEpochComeBackExactly) {
   // ros::Time::fromSec(toSec()) gives 1700000000.123456001 here: the double is 2^-22 s coarse.
   const ros::Time stamp(1700000000u, 123456000u);
   EXPECT_EQ(ToRosTime(FromRosTime(stamp)), stamp);
+  EXPECT_EQ(ros::Time().fromSec(FromRosTime(stamp)), ros::Time(1700000000u, 123456001u));  // why ToRosTime exists
   const ros::Time carmen(1000000000u, 1000u);  // a microsecond after 1e9 s
   EXPECT_EQ(ToRosTime(FromRosTime(carmen)), carmen);
 }
@@ -491,6 +492,100 @@ TEST(MsgConversionGrid, EmptyGridRoundTrips) {
   ASSERT_TRUE(back);
   EXPECT_EQ(back->value.resolution, 0.1);
   EXPECT_TRUE(back->value.cells.empty());
+}
+
+// The 3 x 2 log-odds grid of the issue: resolution 0.5 m, lower-left corner at (-1, 2).
+core::OccupancyGrid MakeThreeByTwoGrid() {
+  core::GridOptions options;
+  options.fixed_size = true;
+  options.resolution = 0.5;
+  options.width_m = 1.5;
+  options.height_m = 1.0;
+  options.origin_x = -1.0;
+  options.origin_y = 2.0;
+  core::OccupancyGrid grid(options);
+  grid.Update({0, 0}, 5.0f);                                // clamp: p = 0.9933, occupied
+  grid.Update({1, 0}, -5.0f);                               // clamp: p = 0.0067, free
+  // (2, 0) never observed
+  grid.Update({0, 1}, 0.0f);                                // observed, p = 0.5: between thresholds
+  grid.Update({1, 1}, static_cast<float>(std::log(0.3 / 0.7)));  // p = 0.3: between thresholds
+  grid.Update({2, 1}, 0.85f);                               // one hit, p = 0.7006: occupied
+  return grid;
+}
+
+TEST(MsgConversionGrid, LogOddsGridToMessageHasTheExactData) {
+  const core::OccupancyGrid grid = MakeThreeByTwoGrid();
+  ASSERT_EQ(grid.width(), 3);
+  ASSERT_EQ(grid.height(), 2);
+  const nav_msgs::OccupancyGrid msg = ToRosOccupancyGrid(grid, 7.5, "map");
+  EXPECT_EQ(msg.header.stamp, ros::Time(7u, 500000000u));
+  EXPECT_EQ(msg.header.frame_id, "map");
+  EXPECT_EQ(msg.info.resolution, 0.5f);
+  EXPECT_EQ(msg.info.width, 3u);
+  EXPECT_EQ(msg.info.height, 2u);
+  EXPECT_EQ(msg.info.origin.position.x, -1.0);
+  EXPECT_EQ(msg.info.origin.position.y, 2.0);
+  EXPECT_EQ(msg.info.origin.orientation.z, 0.0);
+  EXPECT_EQ(msg.info.origin.orientation.w, 1.0);
+  //                                          row 0: (0,0) (1,0) (2,0)   row 1: (0,1) (1,1) (2,1)
+  EXPECT_EQ(msg.data, (std::vector<std::int8_t>{100, 0, -1, 50, 30, 100}));
+}
+
+TEST(MsgConversionGrid, MessageToLogOddsGridAndBack) {
+  const nav_msgs::OccupancyGrid msg = ToRosOccupancyGrid(MakeThreeByTwoGrid(), 7.5, "map");
+  const std::optional<core::OccupancyGrid> grid = LogOddsGridFromRos(msg, core::GridOptions());
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->resolution(), 0.5);
+  EXPECT_EQ(grid->origin(), Eigen::Vector2d(-1.0, 2.0));
+  EXPECT_EQ(grid->width(), 3);
+  EXPECT_EQ(grid->height(), 2);
+  EXPECT_EQ(grid->State({0, 0}), core::CellState::kOccupied);
+  EXPECT_EQ(grid->LogOdds({0, 0}), 5.0f);  // 100 -> log_odds_max
+  EXPECT_EQ(grid->State({1, 0}), core::CellState::kFree);
+  EXPECT_EQ(grid->LogOdds({1, 0}), -5.0f);  // 0 -> log_odds_min
+  EXPECT_FALSE(grid->Observed({2, 0}));     // -1 stays unobserved
+  EXPECT_TRUE(grid->Observed({0, 1}));
+  EXPECT_EQ(grid->LogOdds({0, 1}), 0.0f);   // 50 -> log(50 / 50)
+  EXPECT_NEAR(grid->Probability({1, 1}), 0.3, 1e-7);
+  EXPECT_EQ(grid->State({2, 1}), core::CellState::kOccupied);
+
+  EXPECT_EQ(ToRosOccupancyGrid(*grid, 7.5, "map").data, msg.data);
+}
+
+TEST(MsgConversionGrid, ValuesOutsideTheThresholdsComeBackAsGridStates) {
+  nav_msgs::OccupancyGrid msg = ToRosOccupancyGrid(MakeThreeByTwoMap(), 0.0, "map");
+  // Free below p = 0.196, occupied above 0.65. 65 itself is left out: its float log-odds reads back
+  // as p = 0.6500000066, so a value on a threshold may fall on either side.
+  msg.data = {10, 19, 20, 64, 66, 90};
+  const std::optional<core::OccupancyGrid> grid = LogOddsGridFromRos(msg, core::GridOptions());
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(ToRosOccupancyGrid(*grid, 0.0, "map").data, (std::vector<std::int8_t>{0, 0, 20, 64, 100, 100}));
+}
+
+TEST(MsgConversionGrid, LogOddsGridRefusesWhatItCannotHold) {
+  nav_msgs::OccupancyGrid msg = ToRosOccupancyGrid(MakeThreeByTwoMap(), 0.0, "map");
+  std::string error;
+
+  nav_msgs::OccupancyGrid rotated = msg;
+  rotated.info.origin.orientation = ToRosQuaternion(0.1);
+  EXPECT_FALSE(LogOddsGridFromRos(rotated, core::GridOptions(), &error));
+  EXPECT_EQ(error.rfind("occupancy grid origin is rotated by 0.09999999999999", 0), 0u) << error;
+  EXPECT_NE(error.find(" rad; the log-odds grid is axis-aligned and needs a yaw of 0"), std::string::npos) << error;
+
+  nav_msgs::OccupancyGrid empty = msg;
+  empty.info.width = 0;
+  empty.data.clear();
+  EXPECT_FALSE(LogOddsGridFromRos(empty, core::GridOptions(), &error));
+  EXPECT_EQ(error, "occupancy grid of 0 x 2 cells is empty");
+
+  msg.data.pop_back();
+  EXPECT_FALSE(LogOddsGridFromRos(msg, core::GridOptions(), &error));
+  EXPECT_EQ(error, "occupancy grid data has 5 cells; 3 x 2 needs 6");
+
+  core::GridOptions bad_model;
+  bad_model.log_odds_min = 1.0;  // above zero: no cell could ever be free
+  EXPECT_FALSE(LogOddsGridFromRos(ToRosOccupancyGrid(MakeThreeByTwoMap(), 0.0, "map"), bad_model, &error));
+  EXPECT_EQ(error.rfind("occupancy grid as a log-odds grid: ", 0), 0u) << error;
 }
 
 }  // namespace

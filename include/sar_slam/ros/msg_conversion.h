@@ -19,7 +19,9 @@
 
 #include "sar_slam/core/geometry/pose2d.h"
 #include "sar_slam/core/geometry/stamped_pose2d.h"
+#include "sar_slam/core/grid/grid_options.h"
 #include "sar_slam/core/grid/map_data.h"
+#include "sar_slam/core/grid/occupancy_grid.h"
 #include "sar_slam/core/sensors/laser_scan.h"
 
 #include <Eigen/Core>
@@ -160,5 +162,23 @@ nav_msgs::OccupancyGrid ToRosOccupancyGrid(const core::MapData& map, double stam
 /// not width * height, or a cell is outside -1..100; the error names the field or the first bad cell.
 std::optional<Stamped<core::MapData>> FromRosOccupancyGrid(const nav_msgs::OccupancyGrid& msg,
                                                            std::string* error = nullptr);
+
+/// The log-odds grid as a message, through OccupancyGrid::ToMapData: -1 for a cell never observed,
+/// 0 free, 100 occupied, round(100 p) for an observed cell between the thresholds.
+/// @throws std::out_of_range as ToRosTime.
+nav_msgs::OccupancyGrid ToRosOccupancyGrid(const core::OccupancyGrid& grid, double stamp, const std::string& frame_id);
+
+/// A fixed-size log-odds grid holding the message's cells, e.g. a prior map to plan on or to keep
+/// mapping into. resolution, extent and origin come from the message; `model` gives the rest (hit
+/// and miss log-odds, clamps, thresholds). A -1 cell stays unobserved; a value v in 0..100 becomes an
+/// observed cell of log-odds log(v / (100 - v)), clamped to [log_odds_min, log_odds_max] (0 and 100
+/// land on the clamps). Converting back gives the same data for -1, for 0 and 100, and for values
+/// strictly between the free and occupied thresholds; other values come back as 0 or 100 (the
+/// grid's states), and a value on a threshold may fall either side (the log-odds are floats).
+/// nullopt as FromRosOccupancyGrid, or when the origin is rotated (the core grid is axis-aligned),
+/// the grid is empty, or `model` does not validate.
+std::optional<core::OccupancyGrid> LogOddsGridFromRos(const nav_msgs::OccupancyGrid& msg,
+                                                      const core::GridOptions& model,
+                                                      std::string* error = nullptr);
 
 }  // namespace sar_slam::ros_bridge
