@@ -16,7 +16,7 @@ CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -
 SOURCE_WS := source $(WS)/devel/setup.bash
 DEMO_BAG := $(ROOT)/bags/demo_office.bag
 
-.PHONY: all deps workspace build demo test lint clean
+.PHONY: all deps workspace build demo test bags clean
 all: build
 
 deps:
@@ -40,6 +40,10 @@ test: build
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j$(JOBS) $(CATKIN_ARGS) tests
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j1 $(CATKIN_ARGS) run_tests || true
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary.py $(WS)/build/test_results
+
+# Regenerates the project's own demo bag (deterministic: the same seed gives the same bytes).
+bags: build
+	$(ROOT)/scripts/run make_demo_bag $(DEMO_BAG) --seed 1
 
 clean:
 	rm -rf $(WS) $(ROOT)/out

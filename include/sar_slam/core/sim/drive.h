@@ -15,7 +15,7 @@ namespace sar_slam::core {
 ///   dθ_odom = dθ + heading_bias_per_metre d + N(0, noise_per_radian² |dθ| + heading_noise_per_metre² |d|)
 struct OdometryDrift {
   double scale_error = 0.01;             ///< fraction of the distance
-  double heading_bias_per_metre = 0.0087;  ///< rad per metre driven (0.5 deg/m)
+  double heading_bias_per_metre = 0.0044;  ///< rad per metre driven (0.25 deg/m)
   double noise_per_metre = 0.01;         ///< m / sqrt(m)
   double heading_noise_per_metre = 0.005;  ///< rad / sqrt(m)
   double noise_per_radian = 0.01;        ///< rad / sqrt(rad)
