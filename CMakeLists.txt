@@ -8,10 +8,22 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-set(SAR_SLAM_ROS_COMPONENTS
-  roscpp rosbag tf2 tf2_ros tf2_msgs tf2_geometry_msgs std_msgs std_srvs geometry_msgs
-  sensor_msgs nav_msgs visualization_msgs diagnostic_msgs diagnostic_updater)
-find_package(catkin REQUIRED COMPONENTS ${SAR_SLAM_ROS_COMPONENTS})
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
+  geometry_msgs
+  nav_msgs
+  rosbag
+  roscpp
+  sensor_msgs
+  std_msgs
+  std_srvs
+  tf2
+  tf2_geometry_msgs
+  tf2_msgs
+  tf2_ros
+  visualization_msgs
+)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
@@ -20,26 +32,41 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES sar_slam_core sar_slam_ros
-  CATKIN_DEPENDS ${SAR_SLAM_ROS_COMPONENTS}
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS
+    diagnostic_msgs
+    diagnostic_updater
+    geometry_msgs
+    nav_msgs
+    rosbag
+    roscpp
+    sensor_msgs
+    std_msgs
+    std_srvs
+    tf2
+    tf2_geometry_msgs
+    tf2_msgs
+    tf2_ros
+    visualization_msgs
   DEPENDS EIGEN3 OpenCV
 )
+
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # Sources are collected per folder: one library per layer, one executable per node or tool.
 # CONFIGURE_DEPENDS re-globs on every build, so adding a file never needs a CMake edit.
 
 # ---- ROS-free core -------------------------------------------------------------------------
 file(GLOB_RECURSE SAR_SLAM_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
-add_library(sar_slam_core ${SAR_SLAM_CORE_SOURCES})
-target_include_directories(sar_slam_core PUBLIC include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(sar_slam_core PUBLIC ${OpenCV_LIBS} PkgConfig::YAML_CPP)
+add_library(${PROJECT_NAME}_core ${SAR_SLAM_CORE_SOURCES})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} PkgConfig::YAML_CPP)
 
 # ---- ROS layer -----------------------------------------------------------------------------
 file(GLOB_RECURSE SAR_SLAM_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
-add_library(sar_slam_ros ${SAR_SLAM_ROS_SOURCES})
-target_include_directories(sar_slam_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(sar_slam_ros PUBLIC sar_slam_core ${catkin_LIBRARIES})
-add_dependencies(sar_slam_ros ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_ros ${SAR_SLAM_ROS_SOURCES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
 # ---- nodes and offline tools ---------------------------------------------------------------
 file(GLOB SAR_SLAM_EXECUTABLE_SOURCES CONFIGURE_DEPENDS src/nodes/*_node.cpp src/tools/*.cpp)
@@ -47,16 +74,18 @@ set(SAR_SLAM_EXECUTABLES)
 foreach(source ${SAR_SLAM_EXECUTABLE_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} sar_slam_ros)
+  target_link_libraries(${name} ${PROJECT_NAME}_ros)
   list(APPEND SAR_SLAM_EXECUTABLES ${name})
 endforeach()
 
-install(TARGETS sar_slam_core sar_slam_ros ${SAR_SLAM_EXECUTABLES}
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${SAR_SLAM_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY include/sar_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config urdf bags DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY bags config launch urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/install_deps.sh scripts/run scripts/static_checks.sh
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/test_summary.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -68,12 +97,12 @@ if(CATKIN_ENABLE_TESTING)
 
   file(GLOB SAR_SLAM_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
   catkin_add_gtest(core_tests ${SAR_SLAM_CORE_TESTS} test/test_main.cpp)
-  target_link_libraries(core_tests sar_slam_core)
+  target_link_libraries(core_tests ${PROJECT_NAME}_core)
   target_compile_definitions(core_tests PRIVATE ${SAR_SLAM_TEST_DEFINITIONS})
 
   file(GLOB SAR_SLAM_ROS_TESTS CONFIGURE_DEPENDS test/ros/*_test.cpp)
   catkin_add_gtest(ros_tests ${SAR_SLAM_ROS_TESTS} test/test_main.cpp)
-  target_link_libraries(ros_tests sar_slam_ros PkgConfig::URDFDOM)
+  target_link_libraries(ros_tests ${PROJECT_NAME}_ros PkgConfig::URDFDOM)
   target_compile_definitions(ros_tests PRIVATE ${SAR_SLAM_TEST_DEFINITIONS})
 
   # Integration tests: each test/rostest/NAME.test may have a C++ test node NAME_node.cpp.
@@ -81,7 +110,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(source ${SAR_SLAM_ROSTEST_NODES})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} EXCLUDE_FROM_ALL ${source})
-    target_link_libraries(${name} sar_slam_ros ${GTEST_LIBRARIES})
+    target_link_libraries(${name} ${PROJECT_NAME}_ros ${GTEST_LIBRARIES})
     target_compile_definitions(${name} PRIVATE ${SAR_SLAM_TEST_DEFINITIONS})
     add_dependencies(tests ${name})
   endforeach()

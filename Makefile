@@ -36,7 +36,7 @@ demo: build
 
 test: build
 	@rm -rf $(WS)/build/test_results
-	$(ROOT)/scripts/static_checks.sh $(WS)/build/test_results/sar_slam
+	bash $(ROOT)/scripts/static_checks.sh $(WS)/build/test_results/sar_slam $(WS)/src/sar_slam
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j$(JOBS) $(CATKIN_ARGS) tests
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j1 $(CATKIN_ARGS) run_tests || true
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary.py $(WS)/build/test_results

@@ -3,10 +3,13 @@
 #   - catkin_lint passes on the package (no errors, no warnings);
 #   - the core stays ROS-free: no ros/, tf2_ros/, rosbag/, cv_bridge/ or *_msgs/ include in
 #     include/sar_slam/core or src/core.
-# usage: static_checks.sh RESULTS_DIR
+# usage: static_checks.sh RESULTS_DIR [PACKAGE_PATH]
+# PACKAGE_PATH is the package as catkin sees it (the workspace's src/sar_slam link): catkin_lint
+# insists that the folder is named after the package, and a clone may be called anything.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-out="${1:?usage: static_checks.sh RESULTS_DIR}"
+out="${1:?usage: static_checks.sh RESULTS_DIR [PACKAGE_PATH]}"
+package="${2:-$root}"
 mkdir -p "$out"
 xml="$out/static_checks.xml"
 cases=""
@@ -24,7 +27,7 @@ add_case() {  # name, status (0 ok), message
   fi
 }
 
-lint=$(cd "$root" && catkin_lint -W2 --strict --ignore missing_directory . 2>&1); status=$?
+lint=$(catkin_lint -W2 --strict "$package" 2>&1); status=$?
 add_case catkin_lint "$status" "$lint"
 
 leaks=$(grep -rnE '#include[[:space:]]*[<"](ros/|tf2_ros/|rosbag/|cv_bridge/|image_transport/|[a-z_0-9]+_msgs/)' \
