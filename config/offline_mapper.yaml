@@ -6,7 +6,7 @@
 
 # The log-odds occupancy grid (every pipeline that builds a grid).
 grid:
-  # Cell size in metres (0, 10].
+  # Cell size in metres.
   resolution: 0.05
   # false: the bounds grow as the robot explores. true: the grid is fixed to width_m x height_m
   # with the lower-left corner of cell (0, 0) at (origin_x, origin_y); updates outside are dropped.

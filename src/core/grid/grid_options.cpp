@@ -16,7 +16,7 @@ const OptionSchema<GridOptions>& GridOptions::Schema() {
       OptionSchema<O>()
           .Double("resolution", &O::resolution, Range::OpenClosed(0.0, 10.0), "cell size in metres")
           .Bool("fixed_size", &O::fixed_size,
-                "false: the bounds grow as the robot explores; true: fixed to width_m x height_m from the origin")
+                "fix the bounds to width_m x height_m from (origin_x, origin_y); false: they grow as the robot explores")
           .Double("width_m", &O::width_m, Range::OpenClosed(0.0, 10000.0),
                   "extent along x in metres (fixed_size only)")
           .Double("height_m", &O::height_m, Range::OpenClosed(0.0, 10000.0),
