@@ -1,5 +1,7 @@
 #include "sar_slam/core/io/line_issues.h"
 
+#include <algorithm>
+
 namespace sar_slam::core {
 
 const char* LineProblemName(LineProblem problem) {
@@ -32,6 +34,18 @@ void LineIssues::Add(std::size_t line, LineProblem problem, const std::string& w
 std::size_t LineIssues::count(LineProblem problem) const {
   const auto it = counts_.find(problem);
   return it == counts_.end() ? 0 : it->second;
+}
+
+std::string DescribeLineIssues(const LineIssues& issues, std::size_t max_listed, const std::string& indent) {
+  if (issues.total() == 0) return "none";
+  std::string text;
+  for (const auto& [problem, count] : issues.counts()) {
+    text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + LineProblemName(problem);
+  }
+  const std::size_t listed = std::min(max_listed, issues.total());
+  for (std::size_t i = 0; i < listed; ++i) text += "\n" + indent + issues.issues()[i].message;
+  if (listed < issues.total()) text += "\n" + indent + "... and " + std::to_string(issues.total() - listed) + " more";
+  return text;
 }
 
 }  // namespace sar_slam::core
