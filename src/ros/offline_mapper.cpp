@@ -141,16 +141,17 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
   if (!created.ok()) return created.status();
   core::MappingPipeline& pipeline = *created.value();
 
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec) return core::Status::Error("cannot create the output folder '" + options.out_dir + "': " + ec.message());
-
   rosbag::Bag bag;
   try {
     bag.open(options.bag, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    return core::Status::Error("cannot read bag '" + options.bag + "': " + e.what());
+    return core::Status::Error("cannot read bag '" + options.bag + "': " + e.what() +
+                               " (a recording that was cut off can be repaired with 'rosbag reindex')");
   }
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) return core::Status::Error("cannot create the output folder '" + options.out_dir + "': " + ec.message());
+
 
   try {
     // Pass 1: every transform of the bag, so that the odometry at a scan's stamp can be interpolated
