@@ -7,12 +7,12 @@
 #include "sar_slam/core/viz/map_render.h"
 #include "sar_slam/ros/msg_conversion.h"
 #include "sar_slam/ros/node_constants.h"
+#include "sar_slam/ros/tf_bridge.h"
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/buffer_core.h>
-#include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <sys/resource.h>
@@ -25,7 +25,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <optional>
 #include <sstream>
 
 namespace sar_slam::ros_bridge {
@@ -108,18 +107,6 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "}\n";
 }
 
-// The planar pose of `source` in `target` at `stamp` (ros::Time(0): the latest), or nothing when tf
-// cannot interpolate it (no such frames, a stamp outside the recorded odometry) or the transform is
-// not a valid rotation. Never a placeholder.
-std::optional<core::Pose2D> LookupPose(const tf2::BufferCore& buffer, const std::string& target,
-                                       const std::string& source, const ros::Time& stamp) {
-  try {
-    return FromRosTransform(buffer.lookupTransform(target, source, stamp).transform);
-  } catch (const tf2::TransformException&) {
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& options) {
@@ -159,6 +146,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     rosbag::View tf_view(bag, rosbag::TopicQuery(std::vector<std::string>{kTfTopic, kTfStaticTopic}));
     const ros::Duration span = tf_view.size() > 0 ? tf_view.getEndTime() - tf_view.getBeginTime() : ros::Duration(0);
     tf2::BufferCore buffer(span + ros::Duration(10.0));
+    const TfBridge tf(buffer);
     for (const rosbag::MessageInstance& m : tf_view) {
       const tf2_msgs::TFMessage::ConstPtr tf = m.instantiate<tf2_msgs::TFMessage>();
       if (!tf) continue;
@@ -202,18 +190,19 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
         drop("stamp_not_increasing");
         continue;
       }
-      const std::optional<core::Pose2D> odom = LookupPose(buffer, odom_frame, base_frame, msg->header.stamp);
-      if (!odom) {
-        drop("no_odometry_at_stamp");
+      // Offline, the whole odometry is in the buffer: interpolate or refuse, never hold or extrapolate.
+      const Pose2DLookup odom = tf.LookupPose2D(odom_frame, base_frame, msg->header.stamp);
+      if (!odom.ok()) {
+        drop(std::string("no_odometry_at_stamp: ") + ToString(odom.failure));
         continue;
       }
-      const std::optional<core::Pose2D> mount = LookupPose(buffer, base_frame, msg->header.frame_id, ros::Time(0));
-      if (!mount) {
-        drop("no_laser_mount_transform");
+      const Pose2DLookup mount = tf.LookupPose2D(base_frame, msg->header.frame_id, ros::Time(0));
+      if (!mount.ok()) {
+        drop(std::string("no_laser_mount_transform: ") + ToString(mount.failure));
         continue;
       }
-      input.odom_pose = *odom;
-      input.laser_mount = *mount;
+      input.odom_pose = *odom.pose;
+      input.laser_mount = *mount.pose;
       if (!pipeline.AddScan(input)) {
         drop("rejected_by_pipeline");
         continue;

@@ -95,8 +95,8 @@ TEST_F(OfflineMapperTest, DropsAndCountsEveryKindOfBadScan) {
   EXPECT_EQ(r.scans_used, 4u);
   const std::map<std::string, std::size_t> expected = {{"beam_count_changed", 1},
                                                        {"invalid_scan_header", 1},
-                                                       {"no_laser_mount_transform", 1},
-                                                       {"no_odometry_at_stamp", 1},
+                                                       {"no_laser_mount_transform: unknown_frame", 1},
+                                                       {"no_odometry_at_stamp: future", 1},
                                                        {"stamp_not_increasing", 2}};
   EXPECT_EQ(r.dropped, expected);
   // The trajectory holds the interpolated odometry at each used scan: x = 0.1 (t - 1).
