@@ -194,7 +194,6 @@ WriteResult BagWriter::WriteOdometry(double stamp, const core::Pose2D& pose,
   tf.transforms.back().header.stamp = *time;
   try {
     WriteStaticTransforms(*time);
-    // tf first: a consumer that reads the bag in order has the transform when the odometry arrives.
     bag_.write(options_.tf_topic, *time, tf);
     bag_.write(options_.odom_topic, *time, message);
   } catch (const rosbag::BagException& error) {

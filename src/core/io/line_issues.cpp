@@ -42,6 +42,7 @@ std::string DescribeLineIssues(const LineIssues& issues, std::size_t max_listed,
   for (const auto& [problem, count] : issues.counts()) {
     text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + LineProblemName(problem);
   }
+  text = std::to_string(issues.total()) + " (" + text + ")";
   const std::size_t listed = std::min(max_listed, issues.total());
   for (std::size_t i = 0; i < listed; ++i) text += "\n" + indent + issues.issues()[i].message;
   if (listed < issues.total()) text += "\n" + indent + "... and " + std::to_string(issues.total() - listed) + " more";

@@ -46,7 +46,7 @@ class LineIssues {
   std::map<LineProblem, std::size_t> counts_;
 };
 
-/// Counts per reason on one line ("2 truncated, 1 NaN or inf"; "none"), then the messages of the
+/// The total and the count per reason on one line ("3 (2 truncated, 1 NaN or inf)"; "none"), then the messages of the
 /// first `max_listed` issues, one per line, each indented by `indent`, and "... and N more".
 std::string DescribeLineIssues(const LineIssues& issues, std::size_t max_listed = 20,
                                const std::string& indent = "    ");
