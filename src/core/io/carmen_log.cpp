@@ -200,7 +200,7 @@ std::optional<Problem> ParseOldLaser(const Fields& fields, std::size_t max_beams
   return std::nullopt;
 }
 
-// RAWLASERk and ROBOTLASERk: laser_type start_angle fov resolution max_range accuracy remission_mode
+// RAWLASER1..4 and ROBOTLASER1..2: laser_type start_angle fov resolution max_range accuracy remission_mode
 // n r.. m e.. [ROBOTLASER: 11 pose and velocity fields] timestamp [host logger_timestamp].
 std::optional<Problem> ParseNewLaser(const Fields& fields, bool robot_laser, int number, std::size_t max_beams,
                                      PendingLaser* pending) {
@@ -370,7 +370,7 @@ CarmenLog ReadCarmenLog(std::istream& in, const CarmenReadOptions& options) {
         log.params.push_back({number, std::string(fields[1]), std::string(fields[2])});
       }
     } else if (name == "FLASER" || name == "RLASER" || LaserNumber(name, "RAWLASER") != 0 ||
-               LaserNumber(name, "ROBOTLASER") != 0) {
+               (LaserNumber(name, "ROBOTLASER") == 1 || LaserNumber(name, "ROBOTLASER") == 2)) {
       PendingLaser laser;
       laser.laser.line = number;
       laser.laser.type_name = std::string(name);

@@ -7,7 +7,7 @@
 //   FLASER|RLASER n r1..rn x y theta odom_x odom_y odom_theta timestamp host logger_timestamp
 //   RAWLASER1..4 laser_type start_angle fov resolution max_range accuracy remission_mode
 //                n r1..rn m e1..em timestamp host logger_timestamp
-//   ROBOTLASER1 laser_type start_angle fov resolution max_range accuracy remission_mode
+//   ROBOTLASER1|ROBOTLASER2 laser_type start_angle fov resolution max_range accuracy remission_mode
 //               n r1..rn m e1..em laser_x laser_y laser_theta robot_x robot_y robot_theta
 //               tv rv forward_safety_dist side_safety_dist turn_axis timestamp host logger_timestamp
 //   PARAM name value [host logger_timestamp]
@@ -62,8 +62,9 @@ enum class CarmenLaserType { kFlaser, kRlaser, kRawLaser, kRobotLaser };
 /// One laser line.
 struct CarmenLaser {
   CarmenLaserType type = CarmenLaserType::kFlaser;
-  std::string type_name;  ///< as written: "FLASER", "RLASER", "RAWLASER3", "ROBOTLASER1"
-  /// Which laser: 1 front (FLASER, RAWLASER1, ROBOTLASER1), 2 rear (RLASER, RAWLASER2), 3, 4.
+  std::string type_name;  ///< as written: "FLASER", "RLASER", "RAWLASER3", "ROBOTLASER1", ...
+  /// Which laser: 1 front (FLASER, RAWLASER1, ROBOTLASER1), 2 rear (RLASER, RAWLASER2, ROBOTLASER2),
+  /// 3, 4 (RAWLASER3, RAWLASER4).
   int laser_number = 1;
   std::size_t line = 0;  ///< 1-based line number
   double stamp = 0.0;    ///< the sensor timestamp field, seconds
