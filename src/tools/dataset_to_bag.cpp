@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
             << "  lines read         " << log.lines_read << " (" << log.blank_lines << " blank)\n"
             << "  scans read         " << log.scans.size() << "\n"
             << "  malformed lines    " << core::DescribeLineIssues(log.skipped, 20, "                     ") << "\n"
-            << "  no-return cap      " << log.cap.Describe() << "; " << log.no_return_beams << " readings -> +inf, "
+            << "  no-return cap      " << (log.cap.active() || format == "dpslam" ? log.cap.Describe() : "none (0 mm)")
+            << "; " << log.no_return_beams << " readings -> +inf, "
             << log.invalid_beams << " error codes -> NaN\n"
             << "  laser mount        base_link -> base_laser " << log.laser_mount << "\n"
             << written;
