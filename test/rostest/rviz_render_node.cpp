@@ -3,7 +3,7 @@
 //   roslaunch sar_slam replay.launch bag:=... map_yaml:=... robot:=pioneer3dx rviz:=true
 // on it (rviz with config/sar_slam.rviz on Mesa's software renderer) and takes screenshots until
 // the 3-D panel shows the map, or a deadline passes. It also checks that map_publisher_node serves
-// the floor plan cell for cell and refuses a map it cannot read.
+// the floor plan cell for cell (on /map and static_map) and refuses a map it cannot read.
 //
 // The 3-D panel is found as the bounding box of the rows and columns rich in the configured
 // background colour (Qt's widgets never use it over a whole row); a map pixel is one of the
@@ -15,6 +15,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -452,6 +453,11 @@ TEST(RvizRender, ShowsTheMapDuringAReplay) {
   EXPECT_DOUBLE_EQ(received->info.origin.position.x, -15.0);
   EXPECT_DOUBLE_EQ(received->info.origin.position.y, -10.0);
   EXPECT_TRUE(received->data == plan.cells) << "the served map differs from the saved floor plan";
+  nav_msgs::GetMap get_map;
+  ASSERT_TRUE(ros::service::waitForService("static_map", ros::Duration(10.0)));
+  ASSERT_TRUE(ros::service::call("static_map", get_map));
+  EXPECT_EQ(get_map.response.map.info, received->info);
+  EXPECT_TRUE(get_map.response.map.data == plan.cells) << "static_map differs from the saved floor plan";
 
   // Screenshots until the map covers 5 % of the 3-D panel (rviz on a software renderer takes
   // seconds to come up), or the deadline passes.

@@ -37,7 +37,8 @@ struct MapMessages {
 /// @param frame_id   header.frame_id of the grid.
 /// @param stamp      header.stamp and info.map_load_time, seconds.
 /// @throws core::MapIoError naming the file, and the field for a malformed yaml, when a file is
-///         missing, unreadable or malformed.
+///         missing, unreadable or malformed; std::out_of_range when `stamp` does not fit a
+///         ros::Time (as ToRosTime).
 MapMessages LoadMapMessages(const std::string& yaml_path, const std::string& frame_id, double stamp);
 
 /// Publishes `messages` once, latched, and answers static_map with them, for as long as it lives.
