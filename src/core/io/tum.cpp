@@ -1,5 +1,7 @@
 #include "sar_slam/core/io/tum.h"
 
+#include "sar_slam/core/io/text_fields.h"
+
 #include <Eigen/Geometry>
 
 #include <array>
@@ -29,26 +31,6 @@ std::string FormatNumber(double value) {
 bool IsFinite(const StampedPose2D& pose) {
   return std::isfinite(pose.stamp) && std::isfinite(pose.pose.x) && std::isfinite(pose.pose.y) &&
          std::isfinite(pose.pose.theta);
-}
-
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsSpace(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !IsSpace(line[i])) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
-
-// Parses a whole field as a finite double (std::from_chars: locale-independent, no leading '+').
-bool ParseFinite(std::string_view field, double* value) {
-  const auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), *value);
-  return error == std::errc() && end == field.data() + field.size() && std::isfinite(*value);
 }
 
 constexpr std::array<const char*, kTumFields> kFieldNames = {"stamp", "x", "y", "z", "qx", "qy", "qz", "qw"};
@@ -116,7 +98,7 @@ TumReadResult ReadTum(std::istream& in) {
     std::array<double, kTumFields> values{};
     std::size_t bad = kTumFields;
     for (std::size_t f = 0; f < kTumFields && bad == kTumFields; ++f) {
-      if (!ParseFinite(fields[f], &values[f])) bad = f;
+      if (ParseReal(fields[f], &values[f]) != FieldParse::kOk) bad = f;
     }
     if (bad != kTumFields) {
       report(std::string("field ") + kFieldNames[bad] + " '" + std::string(fields[bad]) +
