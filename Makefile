@@ -36,9 +36,10 @@ demo: build
 
 test: build
 	@rm -rf $(WS)/build/test_results
-	bash $(ROOT)/scripts/static_checks.sh $(WS)/build/test_results/sar_slam $(WS)/src/sar_slam
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j$(JOBS) $(CATKIN_ARGS) tests
 	cd $(WS) && $(SOURCE_WS) && catkin_make -j1 $(CATKIN_ARGS) run_tests || true
+	@# After run_tests, which empties the results folder before it starts.
+	bash $(ROOT)/scripts/static_checks.sh $(WS)/build/test_results/sar_slam $(WS)/src/sar_slam
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary.py $(WS)/build/test_results
 
 # Regenerates the project's own demo bag (deterministic: the same seed gives the same bytes).
