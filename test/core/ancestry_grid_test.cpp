@@ -1,0 +1,138 @@
+#include "sar_slam/core/dpslam/ancestry_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+namespace sar_slam::core {
+namespace {
+
+using CellMap = std::map<std::pair<int, int>, CellEvidence>;
+
+TEST(AncestryGrid, ParticleSeesItsNearestAncestorsEntry) {
+  AncestryGrid grid(0.1);
+  const NodeId root = grid.AddRoot();
+  const LatticeCell a(3, -2), b(-7, 5);
+  grid.Write(root, a, {1.0f, 0.0f});
+  grid.Write(root, b, {2.0f, 1.0f});
+  const NodeId left = grid.AddChild(root), right = grid.AddChild(root);
+  grid.Write(left, a, {5.0f, 2.0f});  // left overrides a; right still sees the root's
+  const NodeId leftleft = grid.AddChild(left);
+  const auto v_ll = grid.MakeView(leftleft), v_r = grid.MakeView(right), v_root = grid.MakeView(root);
+  ASSERT_NE(grid.Find(v_ll, a), nullptr);
+  EXPECT_EQ(*grid.Find(v_ll, a), (CellEvidence{5.0f, 2.0f}));  // from left, its parent
+  EXPECT_EQ(*grid.Find(v_ll, b), (CellEvidence{2.0f, 1.0f}));  // from the root, two up
+  EXPECT_EQ(*grid.Find(v_r, a), (CellEvidence{1.0f, 0.0f}));   // a sibling's entry is invisible
+  EXPECT_EQ(grid.Find(v_r, LatticeCell(100, 100)), nullptr);   // never observed
+  EXPECT_EQ(*grid.Find(v_root, a), (CellEvidence{1.0f, 0.0f}));
+  EXPECT_EQ(grid.entry_count(), 3u);
+  EXPECT_EQ(grid.CheckInvariants(), "");
+}
+
+TEST(AncestryGrid, PruneRemovesDeadLineagesAndTheirEntries) {
+  AncestryGrid grid(0.1);
+  const NodeId root = grid.AddRoot();
+  grid.Write(root, {0, 0}, {1.0f, 0.0f});
+  const NodeId a = grid.AddChild(root), b = grid.AddChild(root);
+  grid.Write(a, {1, 0}, {1.0f, 1.0f});
+  grid.Write(b, {2, 0}, {1.0f, 1.0f});
+  grid.Write(b, {0, 0}, {3.0f, 0.0f});
+  // Only a survives: b and its two entries go; root is left with one child and merges with a.
+  const std::vector<NodeId> after = grid.Prune({a});
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(grid.node_count(), 1u);
+  EXPECT_EQ(grid.entry_count(), 2u);
+  const auto view = grid.MakeView(after[0]);
+  EXPECT_EQ(*grid.Find(view, {0, 0}), (CellEvidence{1.0f, 0.0f}));
+  EXPECT_EQ(*grid.Find(view, {1, 0}), (CellEvidence{1.0f, 1.0f}));
+  EXPECT_EQ(grid.Find(view, {2, 0}), nullptr);
+  EXPECT_EQ(grid.CheckInvariants(), "");
+}
+
+TEST(AncestryGrid, MergeKeepsTheChildsNewerEntryWhicheverWayItMoves) {
+  for (const int parent_cells : {1, 10}) {  // child's list smaller, then larger, than the parent's
+    AncestryGrid grid(0.1);
+    const NodeId root = grid.AddRoot();
+    for (int i = 0; i < parent_cells; ++i) grid.Write(root, {i, 0}, {1.0f, 0.0f});
+    const NodeId child = grid.AddChild(root);
+    for (int i = 0; i < 5; ++i) grid.Write(child, {i, 0}, {9.0f, 9.0f});
+    const NodeId survivor = grid.Prune({child})[0];
+    const auto view = grid.MakeView(survivor);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(*grid.Find(view, {i, 0}), (CellEvidence{9.0f, 9.0f})) << i;
+    for (int i = 5; i < parent_cells; ++i) EXPECT_EQ(*grid.Find(view, {i, 0}), (CellEvidence{1.0f, 0.0f})) << i;
+    EXPECT_EQ(grid.entry_count(), static_cast<std::size_t>(std::max(parent_cells, 5)));
+    EXPECT_EQ(grid.CheckInvariants(), "");
+  }
+}
+
+TEST(AncestryGrid, RejectsBadPruneArguments) {
+  AncestryGrid grid(0.1);
+  const NodeId root = grid.AddRoot();
+  const NodeId a = grid.AddChild(root);
+  EXPECT_THROW(grid.Prune({a, a}), std::invalid_argument);
+  EXPECT_THROW(grid.Prune({root}), std::invalid_argument);  // not a leaf
+  EXPECT_THROW(grid.Prune({77}), std::invalid_argument);
+  EXPECT_THROW(grid.AddChild(77), std::invalid_argument);
+  EXPECT_THROW(AncestryGrid(0.0), std::invalid_argument);
+}
+
+// The reference: every particle carries a full private copy of its map (what DP-SLAM avoids).
+// Random resampling sequences must leave every particle seeing exactly its own copy, and the tree
+// minimal, at every step.
+TEST(AncestryGrid, RandomResamplingMatchesPrivateMapsAndStaysMinimal) {
+  std::mt19937 prng(42);
+  for (const int particles : {1, 2, 7, 30}) {
+    AncestryGrid grid(0.05);
+    std::vector<NodeId> ids;
+    std::vector<CellMap> maps;
+    const NodeId root = grid.AddRoot();
+    for (int i = 0; i < particles; ++i) {
+      ids.push_back(grid.AddChild(root));
+      maps.emplace_back();
+    }
+    ids = grid.Prune(ids);
+    std::uniform_int_distribution<int> pick(0, particles - 1), coord(-20, 20), cells_per_step(0, 12);
+    std::uniform_real_distribution<float> value(0.0f, 5.0f);
+    for (int step = 0; step < 60; ++step) {
+      // Resample: each new particle descends from a random old one (duplicates allowed), then writes.
+      std::vector<NodeId> next_ids;
+      std::vector<CellMap> next_maps;
+      for (int i = 0; i < particles; ++i) {
+        const int parent = pick(prng);
+        next_ids.push_back(grid.AddChild(ids[parent]));
+        next_maps.push_back(maps[parent]);
+        for (int k = cells_per_step(prng); k > 0; --k) {
+          const LatticeCell cell(coord(prng), coord(prng));
+          const CellEvidence ev{value(prng), value(prng)};
+          grid.Write(next_ids.back(), cell, ev);
+          next_maps.back()[{cell.x(), cell.y()}] = ev;
+        }
+      }
+      ids = grid.Prune(next_ids);
+      maps = next_maps;
+      ASSERT_EQ(grid.CheckInvariants(), "") << "step " << step;
+      // Minimal: P leaves, at most 2P - 1 nodes, every internal node branches.
+      ASSERT_LE(grid.node_count(), static_cast<std::size_t>(2 * particles - 1)) << "step " << step;
+      for (NodeId id : ids) ASSERT_EQ(grid.children(id), 0u);
+      for (int i = 0; i < particles; ++i) {
+        const auto view = grid.MakeView(ids[i]);
+        for (int x = -20; x <= 20; ++x) {
+          for (int y = -20; y <= 20; ++y) {
+            const CellEvidence* seen = grid.Find(view, {x, y});
+            const auto it = maps[i].find({x, y});
+            if (it == maps[i].end()) {
+              ASSERT_EQ(seen, nullptr) << "particle " << i << " sees a cell it never observed, step " << step;
+            } else {
+              ASSERT_NE(seen, nullptr) << "particle " << i << " lost cell (" << x << ", " << y << "), step " << step;
+              ASSERT_EQ(*seen, it->second) << "particle " << i << " cell (" << x << ", " << y << "), step " << step;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sar_slam::core
