@@ -1,0 +1,25 @@
+// Particle weights and resampling for the DP-SLAM filter.
+#pragma once
+
+#include <random>
+#include <vector>
+
+namespace sar_slam::core {
+
+/// Normalises log-weights into weights that sum to 1 (subtracting the maximum first, so that
+/// log-likelihoods of thousands of beams do not underflow). Non-finite log-weights get weight 0;
+/// when none is finite every particle gets 1/N. Empty input gives empty output.
+std::vector<double> NormalizeLogWeights(const std::vector<double>& log_weights);
+
+/// Effective sample size 1 / Σ w² of normalised weights (Liu 1996): N for equal weights, 1 when one
+/// particle holds all the weight.
+double EffectiveSampleSize(const std::vector<double>& weights);
+
+/// Systematic ("low variance") resampling (Thrun, Burgard & Fox, Probabilistic Robotics, table 4.4):
+/// one uniform draw r in [0, 1/N), then the particles at r + k/N of the cumulative weight. Each
+/// particle i is drawn floor(N w_i) or ceil(N w_i) times, so the expected count is exactly N w_i and
+/// the spread is the smallest possible. @param weights normalised (sum 1, each >= 0).
+/// @return the index of the parent of each of the N new particles, in increasing order.
+std::vector<std::size_t> SystematicResample(const std::vector<double>& weights, std::mt19937_64& rng);
+
+}  // namespace sar_slam::core
