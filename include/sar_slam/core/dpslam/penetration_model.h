@@ -1,0 +1,144 @@
+// DP-SLAM 2.0's laser penetration model (Eliazar & Parr, "DP-SLAM 2.0", ICRA 2004, section 3).
+// A cell is not simply free or occupied: it has an opacity, the mean distance a beam travels inside
+// it before being stopped, estimated as (distance travelled through it) / (beams stopped in it).
+// A beam crossing length x of a cell with mean free path ρ stops there with probability
+// 1 - exp(-x / ρ). This handles partly occupied cells (a chair's legs, rubble, a cell a wall only
+// clips) that a binary grid gets wrong, and it is what the particles' maps store (ancestry_grid.h).
+#pragma once
+
+#include "sar_slam/core/common/params.h"
+#include "sar_slam/core/dpslam/ancestry_grid.h"
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <vector>
+
+namespace sar_slam::core {
+
+/// One cell a ray passes, with the length of the ray inside it and the distance from the ray's
+/// origin to where the ray leaves it.
+struct RayCell {
+  LatticeCell cell;
+  double length = 0.0;
+  double exit_distance = 0.0;
+};
+
+/// The cells of the global lattice (cell size `resolution`) that the segment from `from` to `to`
+/// crosses, in order, with exact crossing lengths (Amanatides & Woo, "A Fast Voxel Traversal
+/// Algorithm", Eurographics 1987). The lengths sum to |to - from|. Cells the segment only touches at
+/// a corner are not listed.
+std::vector<RayCell> TraverseRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution);
+
+struct PenetrationModelOptions {
+  /// Standard deviation of a range reading, metres (URG-04LX: about 1 % of the range; 0.03 at 3 m).
+  double range_sigma = 0.05;
+  /// The prior of a cell never observed, as pseudo-observations added to every cell: mean free path
+  /// prior_distance / prior_stops (default 1 m: an unknown cell stops a beam crossing 5 cm of it with
+  /// probability 0.05) with the weight of prior_stops beams.
+  double prior_distance = 0.5;
+  double prior_stops = 0.5;
+  /// Share of readings no map explains (people walking by, dust, reflections): a uniform density over
+  /// [0, range_max] mixed into each beam's likelihood, so one bad beam cannot veto a particle.
+  double unexplained_fraction = 0.05;
+  /// Only cells within this many range_sigma of the reading are summed for the stop density; nearer
+  /// cells enter only through their survival.
+  double window_sigmas = 3.0;
+
+  static const OptionSchema<PenetrationModelOptions>& Schema();
+  Status Validate() const { return Schema().Validate(*this); }
+};
+
+class PenetrationModel {
+ public:
+  /// @throws std::invalid_argument when options.Validate() fails.
+  explicit PenetrationModel(const PenetrationModelOptions& options);
+
+  const PenetrationModelOptions& options() const { return options_; }
+
+  /// Mean free path (m) of a cell with `evidence` (nullptr: never observed), prior included.
+  double MeanFreePath(const CellEvidence* evidence) const;
+
+  /// Probability that a beam crossing `length` metres of the cell stops inside it.
+  double StopProbability(const CellEvidence* evidence, double length) const {
+    return 1.0 - std::exp(-length / MeanFreePath(evidence));
+  }
+
+  /// log p(z | map) of one beam from `origin` in unit direction `direction` that read `range`
+  /// (metres, a hit: range_min <= range <= range_max), with `lookup(cell)` giving a particle's view of
+  /// a cell (const CellEvidence* or nullptr). p(z) = Σ_j P(stop in j) N(z; r_j, σ²) over the cells
+  /// near the reading, where P(stop in j) = (1 - e^{-x_j/ρ_j}) Π_{i<j} e^{-x_i/ρ_i}, mixed with the
+  /// unexplained share. `range_max` sets the uniform density.
+  template <typename Lookup>
+  double BeamLogLikelihood(const Lookup& lookup, const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
+                           double range, double range_max, double resolution) const;
+
+  /// The evidence of each cell a hit beam crosses, after the beam: d += crossing length for every
+  /// cell up to the reading (the last cell: up to the reading), stops += 1 in the cell of the
+  /// reading. `lookup` gives the current evidence; `write(cell, evidence)` stores the new one.
+  template <typename Lookup, typename Write>
+  void InsertHit(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
+                 double resolution) const;
+
+  /// The same for a beam that returned nothing within `clear_distance`: distance only, no stop.
+  template <typename Lookup, typename Write>
+  void InsertPass(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
+                  double resolution) const;
+
+ private:
+  PenetrationModelOptions options_;
+};
+
+// ---- templates --------------------------------------------------------------------------------
+
+template <typename Lookup>
+double PenetrationModel::BeamLogLikelihood(const Lookup& lookup, const Eigen::Vector2d& origin,
+                                           const Eigen::Vector2d& direction, double range, double range_max,
+                                           double resolution) const {
+  const double sigma = options_.range_sigma;
+  const double window = options_.window_sigmas * sigma;
+  const double reach = range + window;
+  double log_survival = 0.0;  // log of the probability that the beam got this far
+  double density = 0.0;       // Σ P(stop in j) N(z; r_j, σ²)
+  const double norm = 1.0 / (std::sqrt(2.0 * M_PI) * sigma);
+  for (const RayCell& rc : TraverseRay(origin, origin + reach * direction, resolution)) {
+    const double entry = rc.exit_distance - rc.length;
+    const double stop = StopProbability(lookup(rc.cell), rc.length);
+    if (rc.exit_distance >= range - window) {
+      // The beam stops somewhere in this cell; take the middle of the crossing as its range.
+      const double r = entry + 0.5 * rc.length;
+      const double z = (range - r) / sigma;
+      density += std::exp(log_survival) * stop * norm * std::exp(-0.5 * z * z);
+    }
+    log_survival += std::log1p(-std::min(stop, 1.0 - 1e-12));
+    if (log_survival < -50.0) break;  // nothing gets through any more
+  }
+  const double uniform = 1.0 / range_max;
+  return std::log((1.0 - options_.unexplained_fraction) * density + options_.unexplained_fraction * uniform);
+}
+
+template <typename Lookup, typename Write>
+void PenetrationModel::InsertHit(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
+                                 const Eigen::Vector2d& end, double resolution) const {
+  const std::vector<RayCell> cells = TraverseRay(origin, end, resolution);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const CellEvidence* now = lookup(cells[i].cell);
+    CellEvidence next = now != nullptr ? *now : CellEvidence{};
+    next.distance += static_cast<float>(cells[i].length);
+    if (i + 1 == cells.size()) next.stops += 1.0f;
+    write(cells[i].cell, next);
+  }
+}
+
+template <typename Lookup, typename Write>
+void PenetrationModel::InsertPass(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
+                                  const Eigen::Vector2d& end, double resolution) const {
+  for (const RayCell& rc : TraverseRay(origin, end, resolution)) {
+    const CellEvidence* now = lookup(rc.cell);
+    CellEvidence next = now != nullptr ? *now : CellEvidence{};
+    next.distance += static_cast<float>(rc.length);
+    write(rc.cell, next);
+  }
+}
+
+}  // namespace sar_slam::core
