@@ -4,6 +4,16 @@
 #include <limits>
 
 namespace sar_slam::core {
+namespace {
+
+// Angle between a beam at `angle` and the normal of segment s, in [0, pi/2].
+double IncidenceAngle(const Segment& s, double angle) {
+  const Eigen::Vector2d e = (s.b - s.a).normalized();
+  const double along = std::abs(std::cos(angle) * e.x() + std::sin(angle) * e.y());
+  return std::asin(std::min(1.0, along));
+}
+
+}  // namespace
 
 void SegmentWorld::AddBox(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   AddPolygon({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
@@ -14,9 +24,18 @@ void SegmentWorld::AddPolygon(const std::vector<Eigen::Vector2d>& corners) {
 }
 
 std::optional<double> SegmentWorld::CastRay(const Eigen::Vector2d& origin, double angle, double max_range) const {
+  const auto hit = CastRayToSegment(origin, angle, max_range);
+  if (hit) return hit->first;
+  return std::nullopt;
+}
+
+std::optional<std::pair<double, std::size_t>> SegmentWorld::CastRayToSegment(const Eigen::Vector2d& origin,
+                                                                             double angle, double max_range) const {
   const Eigen::Vector2d d(std::cos(angle), std::sin(angle));
   double best = std::numeric_limits<double>::infinity();
-  for (const Segment& s : segments_) {
+  std::size_t best_index = 0;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const Segment& s = segments_[i];
     // Solve origin + t d = a + u (b - a) for t >= 0, u in [0, 1] (2-D cross products).
     const Eigen::Vector2d e = s.b - s.a;
     const double denom = d.x() * e.y() - d.y() * e.x();
@@ -24,9 +43,12 @@ std::optional<double> SegmentWorld::CastRay(const Eigen::Vector2d& origin, doubl
     const Eigen::Vector2d w = s.a - origin;
     const double t = (w.x() * e.y() - w.y() * e.x()) / denom;
     const double u = (w.x() * d.y() - w.y() * d.x()) / denom;
-    if (t >= 0.0 && u >= 0.0 && u <= 1.0 && t < best) best = t;
+    if (t >= 0.0 && u >= 0.0 && u <= 1.0 && t < best) {
+      best = t;
+      best_index = i;
+    }
   }
-  if (best < max_range) return best;
+  if (best < max_range) return std::make_pair(best, best_index);
   return std::nullopt;
 }
 
@@ -40,6 +62,7 @@ LaserProfile LaserProfile::HokuyoUrg04lx() {
   p.range_max = 5.6;
   p.scan_time = 0.1;
   p.range_noise_fraction = 0.01;
+  p.grazing_dropout_angle = 80.0 * M_PI / 180.0;
   return p;
 }
 
@@ -70,12 +93,12 @@ LaserScan SimulateScan(const SegmentWorld& world, const Pose2D& sensor_pose, con
   std::normal_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < profile.beams; ++i) {
     const double angle = sensor_pose.theta + profile.angle_min + i * profile.angle_increment;
-    const std::optional<double> range = world.CastRay(sensor_pose.translation(), angle, profile.range_max);
-    if (!range) {
+    const auto hit = world.CastRayToSegment(sensor_pose.translation(), angle, profile.range_max);
+    if (!hit || IncidenceAngle(world.segments()[hit->second], angle) > profile.grazing_dropout_angle) {
       scan.ranges[static_cast<std::size_t>(i)] = std::numeric_limits<float>::infinity();
       continue;
     }
-    double r = *range;
+    double r = hit->first;
     if (rng != nullptr && profile.range_noise_fraction > 0.0) r += unit(*rng) * profile.range_noise_fraction * r;
     scan.ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
   }

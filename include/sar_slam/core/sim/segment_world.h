@@ -10,6 +10,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sar_slam::core {
@@ -30,6 +31,9 @@ class SegmentWorld {
   /// Distance from `origin` along the unit direction at `angle` to the nearest wall, if one is
   /// closer than `max_range`.
   std::optional<double> CastRay(const Eigen::Vector2d& origin, double angle, double max_range) const;
+  /// As CastRay, also giving the index of the segment hit (into segments()).
+  std::optional<std::pair<double, std::size_t>> CastRayToSegment(const Eigen::Vector2d& origin, double angle,
+                                                                 double max_range) const;
 
   const std::vector<Segment>& segments() const { return segments_; }
 
@@ -47,6 +51,10 @@ struct LaserProfile {
   double range_max = 0.0;  ///< m
   double scan_time = 0.1;  ///< s per revolution
   double range_noise_fraction = 0.0;  ///< standard deviation as a fraction of the range
+  /// A beam whose incidence on the surface (angle to its normal) exceeds this returns nothing; rad,
+  /// pi/2 disables. The URG-04LX loses grazing echoes (Kneip et al., "Characterization of the compact
+  /// Hokuyo URG-04LX 2D laser range scanner", ICRA 2009, report ranging errors growing past ~70 deg).
+  double grazing_dropout_angle = M_PI / 2.0;
 
   /// Hokuyo URG-04LX: 240 deg over 683 steps of 0.3515625 deg (360/1024), 0.02-5.6 m, 10 Hz, ~1 %.
   static LaserProfile HokuyoUrg04lx();
@@ -55,7 +63,7 @@ struct LaserProfile {
 };
 
 /// The scan the profile measures at `sensor_pose`. A beam that hits nothing within range_max reads
-/// +inf (REP-117); noise is Gaussian in range, drawn from `rng` (null: no noise).
+/// +inf (REP-117), and so does one meeting its wall beyond profile.grazing_dropout_angle; noise is Gaussian in range, drawn from `rng` (null: no noise).
 LaserScan SimulateScan(const SegmentWorld& world, const Pose2D& sensor_pose, const LaserProfile& profile,
                        double stamp, std::mt19937_64* rng);
 
