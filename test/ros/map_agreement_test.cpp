@@ -1,6 +1,7 @@
 // Map agreement as the end-to-end oracle of the odometry pipeline: the Intel log mapped with its
 // corrected poses must explain its own scans clearly better than the same scans mapped with the
 // drifting odometry. Runs the real chain: CARMEN reader -> bag writer -> offline_mapper.
+#include "sar_slam/core/eval/trajectory_error.h"
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/core/io/carmen_log.h"
 #include "sar_slam/core/io/tum.h"
@@ -63,6 +64,31 @@ TEST(MapAgreement, CorrectedIntelPosesScoreClearlyHigherThanOdometry) {
       << "corrected " << good.report.map_agreement << ", odometry " << bad.report.map_agreement;
   std::cout << "map agreement: corrected " << good.report.map_agreement << ", odometry "
             << bad.report.map_agreement << " (outputs in " << dir << ")\n";
+}
+
+// The odometry pipeline's trajectory is the log's odometry, so its error against the reference is
+// the figure the dataset publishes for odometry alone (README: intel ATE 13.3 m, aces 17.9 m). This
+// pins the whole chain: reader, converter, bag, tf interpolation, TUM output and the evaluation.
+TEST(OdometryPipeline, ReproducesThePublishedOdometryError) {
+  const struct {
+    const char* log;
+    const char* reference;
+    double ate;
+  } cases[] = {{"laser2d/radish/intel-noisy-odom.log", "laser2d/radish/intel-reference.tum", 13.3},
+               {"laser2d/radish/aces-noisy-odom.log", "laser2d/radish/aces-reference.tum", 17.9}};
+  const fs::path dir = fs::temp_directory_path() / ("sar_slam_odometry_error_" + std::to_string(::getpid()));
+  for (const auto& c : cases) {
+    SAR_SLAM_REQUIRE_DATASET(log, c.log);
+    SAR_SLAM_REQUIRE_DATASET(reference, c.reference);
+    const fs::path out = dir / fs::path(c.log).stem();
+    ConvertAndMap(log, out);
+    const core::TrajectoryError e = core::EvaluateTrajectory(core::ReadTumFile(reference).poses,
+                                                             core::ReadTumFile((out / "out/trajectory.tum").string()).poses);
+    EXPECT_NEAR(e.ate_rmse, c.ate, 0.05) << c.log;
+    EXPECT_GE(e.matched, e.reference_poses * 99 / 100) << c.log;
+    std::cout << c.log << ": " << core::FormatTrajectoryError(e);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

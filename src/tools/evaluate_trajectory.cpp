@@ -1,0 +1,70 @@
+// evaluate_trajectory REF.tum EST.tum [--max-dt S] [--far M]: accuracy of an estimated trajectory
+// against a reference (core/eval/trajectory_error.h). The last line is
+// `RESULT ate=<m> rel=<m> far=<m> matched=<n>/<total>`.
+#include "sar_slam/core/eval/trajectory_error.h"
+#include "sar_slam/core/io/tum.h"
+
+#include <iostream>
+#include <string>
+
+namespace {
+
+const char kUsage[] = "usage: evaluate_trajectory REF.tum EST.tum [--max-dt SECONDS] [--far METRES]\n";
+
+bool ParsePositive(const std::string& text, double* value) {
+  try {
+    std::size_t used = 0;
+    *value = std::stod(text, &used);
+    return used == text.size() && *value > 0.0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> files;
+  double max_dt = 0.05, far = 10.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--max-dt" || arg == "--far") {
+      if (i + 1 >= argc || !ParsePositive(argv[i + 1], arg == "--far" ? &far : &max_dt)) {
+        std::cerr << "evaluate_trajectory: " << arg << " needs a positive number\n" << kUsage;
+        return 2;
+      }
+      ++i;
+    } else if (arg == "-h" || arg == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else {
+      files.push_back(arg);
+    }
+  }
+  if (files.size() != 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  sar_slam::core::TumReadResult ref, est;
+  try {
+    ref = sar_slam::core::ReadTumFile(files[0]);
+    est = sar_slam::core::ReadTumFile(files[1]);
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate_trajectory: " << e.what() << "\n";
+    return 1;
+  }
+  for (const auto* r : {&ref, &est}) {
+    const std::string& name = r == &ref ? files[0] : files[1];
+    if (!r->errors.empty()) {
+      std::cerr << "evaluate_trajectory: " << name << ": " << r->errors.size() << " malformed lines skipped, first: "
+                << r->errors.front().message << " (line " << r->errors.front().line << ")\n";
+    }
+  }
+  if (ref.poses.empty() || est.poses.empty()) {
+    std::cerr << "evaluate_trajectory: " << (ref.poses.empty() ? files[0] : files[1]) << " has no pose\n";
+    return 1;
+  }
+  const auto error = sar_slam::core::EvaluateTrajectory(ref.poses, est.poses, max_dt, far);
+  std::cout << sar_slam::core::FormatTrajectoryError(error);
+  return error.matched == 0 ? 1 : 0;
+}
