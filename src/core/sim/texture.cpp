@@ -107,9 +107,11 @@ cv::Mat Plaster(std::mt19937_64& rng) {
     cv::ellipse(image, cv::Point(x(rng), y(rng)), cv::Size(r(rng), r(rng) / 2 + 1), x(rng) % 180, 0, 360,
                 RandomColour(rng, 30, 220), cv::FILLED, cv::LINE_AA);
   }
-  for (int i = 0; i < 150; ++i) {
-    cv::line(image, cv::Point(x(rng), y(rng)), cv::Point(x(rng) % 60 - 30, y(rng) % 60 - 30) + cv::Point(x(rng), y(rng)),
-             RandomColour(rng, 0, 90), 1, cv::LINE_AA);
+  std::uniform_int_distribution<int> crack(-30, 30);
+  for (int i = 0; i < 300; ++i) {
+    const cv::Point from(x(rng), y(rng));
+    const cv::Point to = from + cv::Point(crack(rng), crack(rng));
+    cv::line(image, from, to, RandomColour(rng, 0, 90), 1, cv::LINE_AA);
   }
   AddNoise(image, ValueNoise(image.cols, image.rows, 32, 7, rng), 45.0f);
   return image;
