@@ -18,7 +18,6 @@ RobotProfile RobotProfile::Pioneer3dx() {
   p.laser_mount = Pose2D(0.15, 0.0, 0.0);
   p.laser_height = 0.3;
   p.stereo_mount = Pose2D(0.1, 0.0, 0.0);
-  p.stereo_height = 0.5;
   return p;
 }
 
@@ -34,7 +33,6 @@ RobotProfile RobotProfile::Crawler() {
   p.laser_mount = Pose2D(0.2, 0.0, 0.0);
   p.laser_height = 0.35;
   p.stereo_mount = Pose2D(0.15, 0.0, 0.0);
-  p.stereo_height = 0.6;
   return p;
 }
 
@@ -48,8 +46,7 @@ Status RobotProfile::Validate() const {
   Status status;
   const std::pair<const char*, double> positive[] = {
       {"max_speed", max_speed},   {"max_turn_rate", max_turn_rate}, {"max_accel", max_accel},
-      {"max_turn_accel", max_turn_accel}, {"footprint_radius", footprint_radius}, {"laser_height", laser_height},
-      {"stereo_height", stereo_height}};
+      {"max_turn_accel", max_turn_accel}, {"footprint_radius", footprint_radius}, {"laser_height", laser_height}};
   for (const auto& [field, value] : positive) {
     if (!(value > 0.0) || !std::isfinite(value)) status.Add("robot " + name + ": " + field + " must be positive and finite");
   }

@@ -25,8 +25,8 @@ struct RobotProfile {
   double step_height = 0.0;       ///< m, obstacles no taller than this are driven over
   Pose2D laser_mount;             ///< base_link -> laser
   double laser_height = 0.3;      ///< beam plane above the floor, m
-  Pose2D stereo_mount;            ///< base_link -> stereo_link (midway between the cameras)
-  double stereo_height = 0.5;     ///< optical centres above the floor, m
+  Pose2D stereo_mount;            ///< base_link -> stereo_link (midway between the cameras); its
+                                  ///< height is the camera's mount_height (StereoCameraOptions)
 
   /// Pioneer 3-DX (MobileRobots operations manual): 1.2 m/s and 300 deg/s peak, here limited to
   /// ARIA's default motion limits (0.75 m/s, 100 deg/s, 0.3 m/s², 100 deg/s²); 455 x 381 mm body,
