@@ -81,7 +81,9 @@ TEST(ConfigFiles, OfflineMapperLoaderRejectsMisspeltKeysAndSections) {
   EXPECT_EQ(ConfigLoaders().at("offline_mapper.yaml")(params).problems(),
             (std::vector<std::string>{
                 "pipeline odometry: unknown parameter 'gird/resolution' (did you mean 'grid/resolution'?)",
-                "pipeline odometry: unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)"}));
+                "pipeline odometry: unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)",
+                "pipeline dpslam: unknown parameter 'gird/resolution' (did you mean 'grid/resolution'?)",
+                "pipeline dpslam: unknown parameter 'grid/resolutoin' (did you mean 'grid/resolution'?)"}));
 }
 
 }  // namespace

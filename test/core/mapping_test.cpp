@@ -66,7 +66,7 @@ TEST(OdometryPipeline, ExactPosesGiveWallsWhereTheyAre) {
 TEST(PipelineFactory, UnknownNamesAndKeysAreErrors) {
   const auto unknown = CreatePipeline("gmapping", ParamMap{}, 0);
   ASSERT_FALSE(unknown.ok());
-  EXPECT_EQ(unknown.error(), "unknown pipeline 'gmapping' (known: odometry)");
+  EXPECT_EQ(unknown.error(), "unknown pipeline 'gmapping' (known: odometry, dpslam)");
   ParamMap params;
   params.Set("grid/resolutoin", 0.1);
   const auto misspelt = CreatePipeline("odometry", params, 0);

@@ -2,13 +2,7 @@
 
 namespace sar_slam::core {
 
-const OptionSchema<OdometryPipelineOptions>& OdometryPipelineOptions::Schema() {
-  static const OptionSchema<OdometryPipelineOptions> schema =
-      OptionSchema<OdometryPipelineOptions>().Nested("grid", &OdometryPipelineOptions::grid);
-  return schema;
-}
-
-OdometryPipeline::OdometryPipeline(const OdometryPipelineOptions& options) : grid_(options.grid) {}
+OdometryPipeline::OdometryPipeline(const GridOptions& options) : grid_(options) {}
 
 bool OdometryPipeline::AddScan(const ScanInput& input) {
   // The odom frame is taken as the map frame: map -> odom is the identity for this pipeline.

@@ -1,25 +1,43 @@
 #include "sar_slam/core/mapping/pipeline_factory.h"
 
+#include "sar_slam/core/mapping/dpslam_pipeline.h"
 #include "sar_slam/core/mapping/odometry_pipeline.h"
 
 namespace sar_slam::core {
 
-std::vector<std::string> PipelineNames() { return {"odometry"}; }
+namespace {
+
+// The sections a --config file may hold; each pipeline reads the ones it needs, and a key outside
+// all of them is a misspelling.
+const std::vector<std::string> kSections = {"grid", "dpslam"};
+
+}  // namespace
+
+std::vector<std::string> PipelineNames() { return {"odometry", "dpslam"}; }
 
 Result<std::shared_ptr<MappingPipeline>> CreatePipeline(const std::string& name, const ParamMap& params,
-                                                        std::uint64_t /*seed*/) {
-  if (name == "odometry") {
-    Result<OdometryPipelineOptions> options = LoadOptions<OdometryPipelineOptions>(params, "");
-    if (!options.ok()) return options.status();
-    return std::shared_ptr<MappingPipeline>(std::make_shared<OdometryPipeline>(options.value()));
+                                                        std::uint64_t seed) {
+  // Every section is checked whichever pipeline runs, so a misspelt key is reported even in a
+  // section the chosen pipeline does not read.
+  Status status = RejectKeysOutside(params, kSections);
+  Result<GridOptions> grid = LoadOptions<GridOptions>(params, "grid");
+  if (!grid.ok()) status.Add(grid.status());
+  Result<DpSlamOptions> dpslam = LoadOptions<DpSlamOptions>(params, "dpslam");
+  if (!dpslam.ok()) status.Add(dpslam.status());
+  const bool known = name == "odometry" || name == "dpslam";
+  if (known && !status.ok()) return status;
+  if (name == "odometry") return std::shared_ptr<MappingPipeline>(std::make_shared<OdometryPipeline>(grid.value()));
+  if (name == "dpslam") {
+    return std::shared_ptr<MappingPipeline>(std::make_shared<DpSlamPipeline>(dpslam.value(), seed));
   }
-  std::string known;
-  for (const std::string& n : PipelineNames()) known += (known.empty() ? "" : ", ") + n;
-  return Status::Error("unknown pipeline '" + name + "' (known: " + known + ")");
+  std::string names;
+  for (const std::string& n : PipelineNames()) names += (names.empty() ? "" : ", ") + n;
+  return Status::Error("unknown pipeline '" + name + "' (known: " + names + ")");
 }
 
 std::string DescribePipelineOptions(const std::string& name) {
-  if (name == "odometry") return OdometryPipelineOptions::Schema().Describe();
+  if (name == "odometry") return GridOptions::Schema().Describe("grid");
+  if (name == "dpslam") return DpSlamOptions::Schema().Describe("dpslam");
   return "";
 }
 

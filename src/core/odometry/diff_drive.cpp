@@ -66,6 +66,20 @@ std::string MotionNoise::Validate() const {
   return "";
 }
 
+const OptionSchema<MotionNoise>& MotionNoise::Schema() {
+  static const OptionSchema<MotionNoise> schema =
+      OptionSchema<MotionNoise>()
+          .Double("rot_per_rot", &MotionNoise::rot_per_rot, Range::Closed(0.0, 10.0),
+                  "rad of rotation noise per rad of rotation (alpha1)")
+          .Double("rot_per_trans", &MotionNoise::rot_per_trans, Range::Closed(0.0, 10.0),
+                  "rad of rotation noise per metre of translation (alpha2)")
+          .Double("trans_per_trans", &MotionNoise::trans_per_trans, Range::Closed(0.0, 10.0),
+                  "m of translation noise per metre of translation (alpha3)")
+          .Double("trans_per_rot", &MotionNoise::trans_per_rot, Range::Closed(0.0, 10.0),
+                  "m of translation noise per rad of rotation (alpha4)");
+  return schema;
+}
+
 OdometryMotionModel::OdometryMotionModel(const MotionNoise& noise) : noise_(noise) {
   const std::string error = noise.Validate();
   if (!error.empty()) throw std::invalid_argument(error);

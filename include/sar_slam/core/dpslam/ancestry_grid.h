@@ -84,6 +84,10 @@ class AncestryGrid {
   /// The entry of the nearest ancestor-or-self of view.leaf() that observed `cell`, or nullptr.
   const CellEvidence* Find(const View& view, const LatticeCell& cell) const;
 
+  /// The lattice box that holds every entry: cells [min, min + size). Empty (size 0) before any write.
+  const LatticeCell& bounds_min() const { return min_; }
+  const LatticeCell& bounds_size() const { return size_; }
+
   // ---- statistics and checks ----------------------------------------------------------------
 
   std::size_t node_count() const { return nodes_.size() - free_.size(); }

@@ -3,23 +3,16 @@
 // tools: with exact poses (a corrected log) it draws the true map.
 #pragma once
 
-#include "sar_slam/core/common/params.h"
 #include "sar_slam/core/grid/occupancy_grid.h"
 #include "sar_slam/core/mapping/pipeline.h"
 
 namespace sar_slam::core {
 
-/// Options of the odometry pipeline: the grid only, under `grid/`.
-struct OdometryPipelineOptions {
-  GridOptions grid;
-
-  static const OptionSchema<OdometryPipelineOptions>& Schema();
-};
 
 class OdometryPipeline final : public MappingPipeline {
  public:
   /// @throws std::invalid_argument when the grid options are invalid.
-  explicit OdometryPipeline(const OdometryPipelineOptions& options);
+  explicit OdometryPipeline(const GridOptions& options);
 
   std::string name() const override { return "odometry"; }
   bool AddScan(const ScanInput& input) override;

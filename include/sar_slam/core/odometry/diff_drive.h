@@ -1,6 +1,7 @@
 // Wheel odometry of a differential-drive robot, and a sampled odometry motion-noise model.
 #pragma once
 
+#include "sar_slam/core/common/params.h"
 #include "sar_slam/core/geometry/pose2d.h"
 
 #include <Eigen/Core>
@@ -47,6 +48,8 @@ struct MotionNoise {
 
   /// "" when usable, else a sentence naming the field (each must be finite and >= 0).
   std::string Validate() const;
+  /// The four parameters as options (names as above), for components that load them.
+  static const OptionSchema<MotionNoise>& Schema();
 };
 
 /// Samples poses after an odometry step. The caller owns the random engine, so a seeded engine gives

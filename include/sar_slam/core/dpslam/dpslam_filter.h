@@ -1,0 +1,115 @@
+// The DP-SLAM particle filter (Eliazar & Parr, IJCAI 2003; DP-SLAM 2.0, ICRA 2004) over the shared
+// ancestry grid, with an improved proposal: each particle's odometry sample is refined by scan
+// matching against its own view of the map before it is weighted (the technique of Grisetti et al.,
+// "Improved Techniques for Grid Mapping with Rao-Blackwellized Particle Filters", T-RO 2007, which
+// lets a filter keep the loop with tens of particles instead of thousands).
+//
+// One step per scan:
+//   1. motion: each particle samples its pose from the odometry step (odometry motion model);
+//   2. proposal: hill climbing on an endpoint score (how well the beam ends fall on cells that stop
+//      beams in the particle's map) refines the pose;
+//   3. weight: the DP-SLAM 2.0 penetration likelihood of a subset of the beams at the refined pose;
+//   4. resampling (systematic) when the effective sample size falls below a fraction of N; each
+//      drawn particle becomes a new leaf of the ancestry tree;
+//   5. map update: every particle inserts the scan into its own leaf; the tree is pruned.
+#pragma once
+
+#include "sar_slam/core/common/params.h"
+#include "sar_slam/core/dpslam/ancestry_grid.h"
+#include "sar_slam/core/dpslam/penetration_model.h"
+#include "sar_slam/core/geometry/stamped_pose2d.h"
+#include "sar_slam/core/grid/map_data.h"
+#include "sar_slam/core/odometry/diff_drive.h"
+#include "sar_slam/core/sensors/laser_scan.h"
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace sar_slam::core {
+
+struct ScanMatcherOptions {
+  bool enabled = true;
+  double linear_step = 0.05;     ///< m, first step of the hill climbing
+  double angular_step = 0.025;   ///< rad, first step
+  int refinements = 4;           ///< times the steps are halved after no neighbour improves
+  int max_iterations = 60;       ///< bound on the number of moves
+  double endpoint_sigma = 0.05;  ///< m, spread of the endpoint score around a cell centre
+  int beam_stride = 2;           ///< use every n-th beam when matching
+
+  static const OptionSchema<ScanMatcherOptions>& Schema();
+};
+
+struct DpSlamOptions {
+  int particles = 30;
+  double resolution = 0.05;  ///< m
+  /// Resample when the effective sample size falls below this fraction of the particle count.
+  double resample_fraction = 0.5;
+  /// Beams longer than this are used only as free space up to it (m); 0 = the scan's range_max.
+  double max_usable_range = 15.0;
+  /// Free space along a no-return beam is cleared up to this distance (m); 0 = not at all.
+  double no_return_clear_distance = 4.0;
+  int weight_beam_stride = 4;  ///< every n-th beam enters the particle weight
+  /// Motion noise after scan matching is usually much smaller than raw odometry's; these are the
+  /// noise of the proposal's starting sample.
+  MotionNoise motion{0.05, 0.02, 0.05, 0.02};
+  PenetrationModelOptions observation;
+  ScanMatcherOptions matcher;
+
+  static const OptionSchema<DpSlamOptions>& Schema();
+  Status Validate() const { return Schema().Validate(*this); }
+};
+
+class DpSlamFilter {
+ public:
+  /// @throws std::invalid_argument when options.Validate() fails.
+  DpSlamFilter(const DpSlamOptions& options, std::uint64_t seed);
+
+  /// Processes one scan taken at `odom_pose` (odom -> base_link) with the laser at `mount`.
+  void AddScan(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount);
+
+  /// The trajectory of the current best particle, one pose per scan processed.
+  Trajectory2D BestTrajectory() const;
+  /// The map of the current best particle.
+  MapData BestMap() const;
+
+  std::size_t particle_count() const { return particles_.size(); }
+  const AncestryGrid& grid() const { return grid_; }
+  std::size_t resamplings() const { return resamplings_; }
+  double last_effective_sample_size() const { return last_ess_; }
+
+ private:
+  // A persistent list of poses, shared between particles that descend from one another.
+  struct PoseLink {
+    StampedPose2D pose;
+    std::shared_ptr<const PoseLink> previous;
+  };
+  struct Particle {
+    NodeId node = kNoNode;
+    Pose2D pose;
+    double log_weight = 0.0;
+    std::shared_ptr<const PoseLink> trajectory;
+  };
+
+  double EndpointScore(const AncestryGrid::View& view, const Pose2D& base, const LaserScan& scan,
+                       const Pose2D& mount) const;
+  Pose2D Match(const AncestryGrid::View& view, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const;
+  double Weight(const AncestryGrid::View& view, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
+  void Insert(NodeId node, const Pose2D& base, const LaserScan& scan, const Pose2D& mount);
+  double CellStopRatio(const CellEvidence* e) const;
+  std::size_t Best() const;
+
+  DpSlamOptions options_;
+  OdometryMotionModel motion_;
+  PenetrationModel observation_;
+  std::mt19937_64 rng_;
+  AncestryGrid grid_;
+  std::vector<Particle> particles_;
+  bool initialized_ = false;
+  Pose2D last_odom_;
+  std::size_t resamplings_ = 0;
+  double last_ess_ = 0.0;
+};
+
+}  // namespace sar_slam::core

@@ -1,0 +1,38 @@
+// The `dpslam` pipeline: the DP-SLAM particle filter (core/dpslam/dpslam_filter.h) behind the
+// common pipeline contract, so offline_mapper runs it like any other.
+#pragma once
+
+#include "sar_slam/core/dpslam/dpslam_filter.h"
+#include "sar_slam/core/mapping/pipeline.h"
+
+namespace sar_slam::core {
+
+class DpSlamPipeline final : public MappingPipeline {
+ public:
+  DpSlamPipeline(const DpSlamOptions& options, std::uint64_t seed) : filter_(options, seed) {}
+
+  std::string name() const override { return "dpslam"; }
+  bool AddScan(const ScanInput& input) override {
+    filter_.AddScan(input.scan, input.odom_pose, input.laser_mount);
+    trajectory_stale_ = true;
+    return true;
+  }
+  /// The best particle's trajectory, rebuilt from the ancestry only when asked after a new scan.
+  const Trajectory2D& trajectory() const override {
+    if (trajectory_stale_) {
+      trajectory_ = filter_.BestTrajectory();
+      trajectory_stale_ = false;
+    }
+    return trajectory_;
+  }
+  MapData Map() const override { return filter_.BestMap(); }
+
+  const DpSlamFilter& filter() const { return filter_; }
+
+ private:
+  DpSlamFilter filter_;
+  mutable Trajectory2D trajectory_;
+  mutable bool trajectory_stale_ = false;
+};
+
+}  // namespace sar_slam::core
