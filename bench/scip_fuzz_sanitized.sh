@@ -2,7 +2,8 @@
 # Builds the SCIP 2.0 frame-parser fuzzer with AddressSanitizer and UndefinedBehaviorSanitizer in a
 # scratch directory (never the package's own build) and runs it: 10^6 inputs by default.
 #
-#   bench/scip_fuzz_sanitized.sh [INPUTS [SEED]]      BUILD_DIR=/tmp/x to choose the scratch dir
+#   bash bench/scip_fuzz_sanitized.sh [INPUTS [SEED]]      BUILD_DIR=/tmp/x to choose the scratch dir
+# (not executable on purpose: catkin would have to install it, and it is no part of the package)
 #
 # The fuzzer and the parser use only the C++ standard library, so the three sources compile on
 # their own; any sanitizer report aborts the run (-fno-sanitize-recover=all) with a non-zero exit.
