@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   rosbag
   roscpp
+  roslib
   sensor_msgs
   std_msgs
   std_srvs
@@ -40,6 +41,7 @@ catkin_package(
     nav_msgs
     rosbag
     roscpp
+    roslib
     sensor_msgs
     std_msgs
     std_srvs

@@ -14,6 +14,7 @@
 
   <depend>roscpp</depend>
   <depend>rosbag</depend>
+  <depend>roslib</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>

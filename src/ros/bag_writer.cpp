@@ -74,7 +74,13 @@ void BagWriter::AddStaticTransform(const std::string& parent, const std::string&
   if (parent.empty() || child.empty() || parent == child) {
     throw BagWriterError("a static transform needs two different, non-empty frame names");
   }
-  statics_.push_back({parent, child, child_in_parent});
+  statics_.push_back({parent, child, child_in_parent, std::nullopt});
+}
+
+void BagWriter::AddStaticTransform(const std::string& parent, const std::string& child,
+                                   const Eigen::Isometry3d& child_in_parent) {
+  AddStaticTransform(parent, child, core::Pose2D());
+  statics_.back().full = child_in_parent;
 }
 
 void BagWriter::SetLaserMount(const core::Pose2D& mount) {
@@ -134,6 +140,17 @@ void BagWriter::WriteStaticTransforms(const ros::Time& time) {
   for (const StaticTransform& transform : statics_) {
     message.transforms.push_back(
         ToRosTransformStamped(transform.pose, FromRosTime(time), transform.parent, transform.child));
+    if (transform.full) {
+      geometry_msgs::Transform& t = message.transforms.back().transform;
+      const Eigen::Quaterniond q(transform.full->rotation());
+      t.translation.x = transform.full->translation().x();
+      t.translation.y = transform.full->translation().y();
+      t.translation.z = transform.full->translation().z();
+      t.rotation.x = q.x();
+      t.rotation.y = q.y();
+      t.rotation.z = q.z();
+      t.rotation.w = q.w();
+    }
   }
   // The connection header of a latched publisher (what `rosbag record` stores for /tf_static), so
   // `rosbag play` advertises the topic latched and late subscribers still get the transforms.

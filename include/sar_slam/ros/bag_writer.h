@@ -25,6 +25,7 @@
 #include "sar_slam/ros/node_constants.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <rosbag/bag.h>
 #include <ros/time.h>
 
@@ -90,6 +91,8 @@ class BagWriter {
   /// /tf_static message just before the first message of the bag, at its stamp.
   /// @throws BagWriterError after the first message was written, or on an empty frame name.
   void AddStaticTransform(const std::string& parent, const std::string& child, const core::Pose2D& child_in_parent);
+  /// A static transform with height and full 3-D rotation (a camera's optical frame, REP-103).
+  void AddStaticTransform(const std::string& parent, const std::string& child, const Eigen::Isometry3d& child_in_parent);
   /// AddStaticTransform(base_frame, laser_frame, mount).
   void SetLaserMount(const core::Pose2D& mount);
 
@@ -106,6 +109,25 @@ class BagWriter {
   /// Writes the true base pose on the ground-truth topic (twist from the previous true pose).
   WriteResult WriteGroundTruth(double stamp, const core::Pose2D& pose);
 
+  /// Writes any message (images, camera info, markers) on `topic` at `stamp`, with the same stamp
+  /// checks as the other writers. The message's own header is the caller's.
+  /// @throws BagWriterError on a write failure.
+  template <typename Message>
+  WriteResult WriteMessage(const std::string& topic, double stamp, const Message& message) {
+    EnsureOpen();
+    const std::optional<ros::Time> time = RosStamp(stamp);
+    const WriteResult result = Check({topic}, time);
+    if (result != WriteResult::kWritten) return result;
+    try {
+      WriteStaticTransforms(*time);
+      bag_.write(topic, *time, message);
+    } catch (const rosbag::BagException& error) {
+      throw BagWriterError("writing " + topic + " failed: " + std::string(error.what()));
+    }
+    Record(topic, *time);
+    return result;
+  }
+
   /// Writes what is pending (the static transforms of a bag with no other message) and closes the
   /// bag. Called by the destructor when not called before; further writes throw.
   void Close();
@@ -118,6 +140,7 @@ class BagWriter {
     std::string parent;
     std::string child;
     core::Pose2D pose;
+    std::optional<Eigen::Isometry3d> full;  ///< set for a 3-D transform; `pose` is then unused
   };
   // ros::Time of `stamp`, or nullopt when it is not a valid positive ROS time.
   static std::optional<ros::Time> RosStamp(double stamp);

@@ -35,6 +35,12 @@ constexpr char kStereoLeftImageTopic[] = "/stereo/left/image_raw";
 constexpr char kStereoRightImageTopic[] = "/stereo/right/image_raw";
 constexpr char kStereoLeftCameraInfoTopic[] = "/stereo/left/camera_info";
 constexpr char kStereoRightCameraInfoTopic[] = "/stereo/right/camera_info";
+/// sensor_msgs/CompressedImage, as compressed_image_transport names them (the simulator writes these).
+constexpr char kStereoLeftCompressedTopic[] = "/stereo/left/image_raw/compressed";
+constexpr char kStereoRightCompressedTopic[] = "/stereo/right/image_raw/compressed";
+/// visualization_msgs/MarkerArray: the simulator's true objects of interest.
+constexpr char kGroundTruthObjectsTopic[] = "/ground_truth/objects";
+constexpr char kClockTopic[] = "/clock";                  ///< rosgraph_msgs/Clock (simulated time)
 
 // ---- outputs ------------------------------------------------------------------------------------
 constexpr char kMapTopic[] = "/map";                      ///< nav_msgs/OccupancyGrid, latched
