@@ -115,6 +115,10 @@ AncestryGrid::View AncestryGrid::MakeView(NodeId leaf) const {
 const CellEvidence* AncestryGrid::Find(const View& view, const LatticeCell& cell) const {
   const std::vector<Entry>* entries = CellEntries(cell);
   if (entries == nullptr) return nullptr;
+  // The particle's own entry, when it has one, is the nearest: a binary search finds it (inserting a
+  // scan reads every cell back right after writing it).
+  const auto own = FindEntry(*entries, view.leaf_);
+  if (own != entries->end()) return &own->evidence;
   const CellEvidence* best = nullptr;
   std::int32_t best_distance = std::numeric_limits<std::int32_t>::max();
   for (const Entry& e : *entries) {

@@ -68,7 +68,15 @@ double DpSlamFilter::CellStopRatio(const CellEvidence* e) const {
   return crossings > 0.0 ? e->stops / crossings : -1.0;
 }
 
-double DpSlamFilter::EndpointScore(const AncestryGrid::View& view, const Pose2D& base, const LaserScan& scan,
+double DpSlamFilter::RatioCache::Ratio(const LatticeCell& cell) {
+  const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cell.x())) << 32) |
+                            static_cast<std::uint32_t>(cell.y());
+  const auto [it, inserted] = ratios_.try_emplace(key, 0.0f);
+  if (inserted) it->second = static_cast<float>(filter_.CellStopRatio(filter_.grid_.Find(view_, cell)));
+  return it->second;
+}
+
+double DpSlamFilter::EndpointScore(RatioCache& cache, const Pose2D& base, const LaserScan& scan,
                                    const Pose2D& mount) const {
   const Pose2D sensor = base * mount;
   const double usable = options_.max_usable_range > 0.0 ? options_.max_usable_range : scan.range_max;
@@ -85,7 +93,7 @@ double DpSlamFilter::EndpointScore(const AncestryGrid::View& view, const Pose2D&
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const LatticeCell n(c.x() + dx, c.y() + dy);
-        const double ratio = CellStopRatio(grid_.Find(view, n));
+        const double ratio = cache.Ratio(n);
         if (ratio < kObstacleRatio) continue;
         const Eigen::Vector2d centre((n.x() + 0.5) * res, (n.y() + 0.5) * res);
         best = std::max(best, std::exp(-(end - centre).squaredNorm() * inv_two_sigma_sq));
@@ -96,10 +104,9 @@ double DpSlamFilter::EndpointScore(const AncestryGrid::View& view, const Pose2D&
   return score;
 }
 
-Pose2D DpSlamFilter::Match(const AncestryGrid::View& view, const Pose2D& start, const LaserScan& scan,
-                           const Pose2D& mount) const {
+Pose2D DpSlamFilter::Match(RatioCache& cache, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const {
   Pose2D pose = start;
-  double score = EndpointScore(view, pose, scan, mount);
+  double score = EndpointScore(cache, pose, scan, mount);
   double linear = options_.matcher.linear_step, angular = options_.matcher.angular_step;
   int refinements = 0, iterations = 0;
   while (refinements <= options_.matcher.refinements && iterations < options_.matcher.max_iterations) {
@@ -108,7 +115,7 @@ Pose2D DpSlamFilter::Match(const AncestryGrid::View& view, const Pose2D& start, 
     double best_score = score;
     for (const Pose2D& m : moves) {
       const Pose2D candidate(pose.x + m.x, pose.y + m.y, NormalizeAngle(pose.theta + m.theta));
-      const double s = EndpointScore(view, candidate, scan, mount);
+      const double s = EndpointScore(cache, candidate, scan, mount);
       if (s > best_score) {
         best_score = s;
         best_pose = candidate;
@@ -189,7 +196,10 @@ void DpSlamFilter::AddScan(const LaserScan& scan, const Pose2D& odom_pose, const
   for (Particle& p : particles_) {
     const AncestryGrid::View view = grid_.MakeView(p.node);
     Pose2D pose = motion_.Sample(p.pose, last_odom_, odom_pose, rng_);
-    if (options_.matcher.enabled) pose = Match(view, pose, scan, mount);
+    if (options_.matcher.enabled) {
+      RatioCache cache(*this, view);
+      pose = Match(cache, pose, scan, mount);
+    }
     p.log_weight += Weight(view, pose, scan, mount);
     p.pose = pose;
     p.trajectory = std::make_shared<const PoseLink>(PoseLink{{scan.stamp, pose}, p.trajectory});

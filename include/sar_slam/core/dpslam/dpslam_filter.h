@@ -23,6 +23,7 @@
 #include "sar_slam/core/sensors/laser_scan.h"
 
 #include <cstdint>
+#include <unordered_map>
 #include <memory>
 #include <random>
 #include <vector>
@@ -92,9 +93,24 @@ class DpSlamFilter {
     std::shared_ptr<const PoseLink> trajectory;
   };
 
-  double EndpointScore(const AncestryGrid::View& view, const Pose2D& base, const LaserScan& scan,
-                       const Pose2D& mount) const;
-  Pose2D Match(const AncestryGrid::View& view, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const;
+  // The stop ratio of the cells one particle's matching has looked at this step: the hill climbing
+  // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared
+  // grid walks the cell's entries.
+  class RatioCache {
+   public:
+    RatioCache(const DpSlamFilter& filter, const AncestryGrid::View& view) : filter_(filter), view_(view) {
+      ratios_.reserve(8192);
+    }
+    double Ratio(const LatticeCell& cell);
+
+   private:
+    const DpSlamFilter& filter_;
+    const AncestryGrid::View& view_;
+    std::unordered_map<std::uint64_t, float> ratios_;
+  };
+
+  double EndpointScore(RatioCache& cache, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
+  Pose2D Match(RatioCache& cache, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const;
   double Weight(const AncestryGrid::View& view, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
   void Insert(NodeId node, const Pose2D& base, const LaserScan& scan, const Pose2D& mount);
   double CellStopRatio(const CellEvidence* e) const;
