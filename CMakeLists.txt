@@ -9,9 +9,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(catkin REQUIRED COMPONENTS
+  camera_info_manager
+  cv_bridge
   diagnostic_msgs
   diagnostic_updater
   geometry_msgs
+  image_transport
   nav_msgs
   rosbag
   roscpp
@@ -26,7 +29,7 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS calib3d core features2d imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS calib3d core features2d imgproc imgcodecs videoio)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED IMPORTED_TARGET yaml-cpp)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
@@ -35,9 +38,12 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    camera_info_manager
+    cv_bridge
     diagnostic_msgs
     diagnostic_updater
     geometry_msgs
+    image_transport
     nav_msgs
     rosbag
     roscpp

@@ -13,6 +13,9 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>camera_info_manager</depend>
+  <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
   <depend>rosbag</depend>
   <depend>roslib</depend>
   <depend>tf2</depend>
