@@ -25,12 +25,14 @@ ScenarioSummary RecordScenario(const core::SceneSpec& scene, const ScenarioOptio
   const double limit = options.duration > 0.0 ? options.duration : 3.0 * route_length / robot.max_speed + 60.0;
 
   BagWriter writer(bag_path);
-  writer.SetLaserMount(robot.laser_mount);
+  Eigen::Isometry3d laser = core::ToIsometry3d(robot.laser_mount);
+  laser.translation().z() = robot.laser_height - robot.base_height;
+  writer.AddStaticTransform(kBaseFrame, kLaserFrame, laser);
   const bool stereo = options.sim.stereo_rate > 0.0;
   const core::StereoCameraOptions& camera = sim.options().camera;
   if (stereo) {
     Eigen::Isometry3d mount = core::ToIsometry3d(robot.stereo_mount);
-    mount.translation().z() = camera.mount_height;
+    mount.translation().z() = robot.stereo_height - robot.base_height;
     writer.AddStaticTransform(kBaseFrame, kStereoFrame, mount);
     writer.AddStaticTransform(kStereoFrame, kStereoLeftOpticalFrame, OpticalFrame({0.0, camera.baseline / 2.0, 0.0}));
     writer.AddStaticTransform(kStereoFrame, kStereoRightOpticalFrame, OpticalFrame({0.0, -camera.baseline / 2.0, 0.0}));

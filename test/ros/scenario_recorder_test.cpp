@@ -11,6 +11,7 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,29 @@ TEST(RecordScenario, BadImageFormatIsRefused) {
   ScenarioOptions o = Options(1);
   o.image_format = "gif";
   EXPECT_THROW(RecordScenario(scene, o, TempBag("gif")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sar_slam::ros_bridge
+
+namespace sar_slam::ros_bridge {
+namespace {
+
+// The simulated robots carry their sensors where urdf/NAME.urdf puts them, so the frames
+// robot_state_publisher publishes in sim.launch are the ones the simulator renders from.
+TEST(RobotProfiles, SensorMountsAgreeWithTheUrdf) {
+  for (const std::string name : {"pioneer3dx", "crawler"}) {
+    const auto model = urdf::parseURDFFile(test::SourcePath("urdf/" + name + ".urdf"));
+    ASSERT_NE(model, nullptr) << name;
+    const core::RobotProfile p = core::RobotProfile::ByName(name).value();
+    const auto origin = [&](const std::string& joint) { return model->getJoint(joint)->parent_to_joint_origin_transform.position; };
+    EXPECT_NEAR(-origin("base_footprint_joint").z, p.base_height, 1e-12) << name;
+    EXPECT_NEAR(origin("base_laser_joint").x, p.laser_mount.x, 1e-12) << name;
+    EXPECT_NEAR(origin("base_laser_joint").z, p.laser_height - p.base_height, 1e-12) << name;
+    EXPECT_NEAR(origin("stereo_joint").x, p.stereo_mount.x, 1e-12) << name;
+    EXPECT_NEAR(origin("stereo_joint").z, p.stereo_height - p.base_height, 1e-12) << name;
+    EXPECT_NEAR(origin("stereo_left_optical_joint").y, core::StereoCameraOptions().baseline / 2.0, 1e-12) << name;
+  }
 }
 
 }  // namespace

@@ -15,9 +15,13 @@ RobotProfile RobotProfile::Pioneer3dx() {
   p.max_turn_accel = 100.0 * M_PI / 180.0;
   p.footprint_radius = 0.3;
   p.step_height = 0.02;
-  p.laser_mount = Pose2D(0.15, 0.0, 0.0);
-  p.laser_height = 0.3;
-  p.stereo_mount = Pose2D(0.1, 0.0, 0.0);
+  // Mounts as in urdf/pioneer3dx.urdf: base_link 0.0975 m above the floor, laser 0.2895 m and
+  // the stereo head 0.3732 m above base_link, both 0.1095 m ahead.
+  p.base_height = 0.0975;
+  p.laser_mount = Pose2D(0.1095, 0.0, 0.0);
+  p.laser_height = 0.0975 + 0.2895;
+  p.stereo_mount = Pose2D(0.1095, 0.0, 0.0);
+  p.stereo_height = 0.0975 + 0.3732;
   return p;
 }
 
@@ -30,9 +34,12 @@ RobotProfile RobotProfile::Crawler() {
   p.max_turn_accel = 1.5;
   p.footprint_radius = 0.35;
   p.step_height = 0.2;
+  // Mounts as in urdf/crawler.urdf: base_link 0.085 m above the floor.
+  p.base_height = 0.085;
   p.laser_mount = Pose2D(0.2, 0.0, 0.0);
-  p.laser_height = 0.35;
-  p.stereo_mount = Pose2D(0.15, 0.0, 0.0);
+  p.laser_height = 0.085 + 0.265;
+  p.stereo_mount = Pose2D(0.242, 0.0, 0.0);
+  p.stereo_height = 0.085 + 0.1287;
   return p;
 }
 
@@ -46,11 +53,13 @@ Status RobotProfile::Validate() const {
   Status status;
   const std::pair<const char*, double> positive[] = {
       {"max_speed", max_speed},   {"max_turn_rate", max_turn_rate}, {"max_accel", max_accel},
-      {"max_turn_accel", max_turn_accel}, {"footprint_radius", footprint_radius}, {"laser_height", laser_height}};
+      {"max_turn_accel", max_turn_accel}, {"footprint_radius", footprint_radius}, {"laser_height", laser_height},
+      {"stereo_height", stereo_height}};
   for (const auto& [field, value] : positive) {
     if (!(value > 0.0) || !std::isfinite(value)) status.Add("robot " + name + ": " + field + " must be positive and finite");
   }
   if (!(step_height >= 0.0) || !std::isfinite(step_height)) status.Add("robot " + name + ": step_height must be >= 0");
+  if (!(base_height >= 0.0) || !std::isfinite(base_height)) status.Add("robot " + name + ": base_height must be >= 0");
   return status;
 }
 

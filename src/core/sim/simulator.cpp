@@ -80,7 +80,10 @@ Simulator::Simulator(const SceneSpec& scene, const SimulatorOptions& options)
       robot_(RobotProfile::ByName(options_.robot).value(), scene.start, options_.Drift(),
              static_cast<std::uint64_t>(options_.seed) * 3 + 1),
       laser_rng_(static_cast<std::uint64_t>(options_.seed) * 3 + 2),
-      camera_rng_(static_cast<std::uint64_t>(options_.seed) * 3 + 3) {}
+      camera_rng_(static_cast<std::uint64_t>(options_.seed) * 3 + 3) {
+  // The camera's height is the robot's (its URDF), not an option of its own.
+  options_.camera.mount_height = robot_.profile().stereo_height;
+}
 
 double Simulator::stamp() const { return options_.start_stamp + static_cast<double>(ticks_) / options_.physics_rate; }
 

@@ -27,7 +27,7 @@ const OptionSchema<StereoCameraOptions>& StereoCameraOptions::Schema() {
           .Int("height", &O::height, Range::Closed(16, 4096), "image height, pixels")
           .Double("horizontal_fov_deg", &O::horizontal_fov_deg, Range::Open(1.0, 170.0), "horizontal field of view, degrees")
           .Double("baseline", &O::baseline, Range::OpenClosed(0.0, 2.0), "distance between the optical centres, m")
-          .Double("mount_height", &O::mount_height, Range::Open(0.0, 10.0), "optical centres above the floor, m")
+          // mount_height is not a parameter: the simulator sets it from the robot profile.
           .Double("exposure", &O::exposure, Range::OpenClosed(0.0, 10.0), "gain on the rendered brightness")
           .Double("noise_sigma", &O::noise_sigma, Range::Closed(0.0, 100.0), "Gaussian pixel noise, grey levels")
           .Double("max_range", &O::max_range, Range::OpenClosed(0.0, 1000.0), "farthest surface drawn, m");

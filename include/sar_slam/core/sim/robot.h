@@ -23,10 +23,12 @@ struct RobotProfile {
   double max_turn_accel = 0.0;    ///< rad/s²
   double footprint_radius = 0.0;  ///< m, circle about base_link
   double step_height = 0.0;       ///< m, obstacles no taller than this are driven over
-  Pose2D laser_mount;             ///< base_link -> laser
+  // Sensor mounts agree with urdf/NAME.urdf (a ros test checks them against it).
+  double base_height = 0.0;       ///< base_link above the floor, m
+  Pose2D laser_mount;             ///< base_link -> laser, planar
   double laser_height = 0.3;      ///< beam plane above the floor, m
-  Pose2D stereo_mount;            ///< base_link -> stereo_link (midway between the cameras); its
-                                  ///< height is the camera's mount_height (StereoCameraOptions)
+  Pose2D stereo_mount;            ///< base_link -> stereo_link (midway between the cameras), planar
+  double stereo_height = 0.5;     ///< optical centres above the floor, m
 
   /// Pioneer 3-DX (MobileRobots operations manual): 1.2 m/s and 300 deg/s peak, here limited to
   /// ARIA's default motion limits (0.75 m/s, 100 deg/s, 0.3 m/s², 100 deg/s²); 455 x 381 mm body,

@@ -32,7 +32,7 @@ struct SimulatorOptions {
   double odom_noise_per_metre = 0.01;
   double odom_heading_noise_per_metre = 0.005;
   double odom_noise_per_radian = 0.01;
-  StereoCameraOptions camera;
+  StereoCameraOptions camera;  ///< mount_height is taken from the robot profile
 
   static const OptionSchema<SimulatorOptions>& Schema();
   Status Validate() const { return Schema().Validate(*this); }
@@ -91,7 +91,7 @@ class Simulator {
   const SimulatorOptions& options() const { return options_; }
   /// The left camera's optical centre and heading in the world.
   Pose2D LeftCameraPose() const;
-  /// base_link -> left camera optical centre (planar; height options.camera.mount_height).
+  /// base_link -> left camera optical centre (planar; height RobotProfile::stereo_height).
   Pose2D LeftCameraMount() const;
 
  private:

@@ -23,7 +23,7 @@ struct StereoCameraOptions {
   int height = 480;                ///< pixels
   double horizontal_fov_deg = 66.0;
   double baseline = 0.12;          ///< m, left to right optical centre
-  double mount_height = 0.5;       ///< optical centres above the floor, m
+  double mount_height = 0.5;       ///< optical centres above the floor, m (set from the robot, not a parameter)
   double exposure = 1.0;           ///< gain applied to the rendered radiance
   double noise_sigma = 2.0;        ///< Gaussian pixel noise, grey levels (0: none)
   double max_range = 100.0;        ///< m; farther surfaces are not drawn
