@@ -30,3 +30,38 @@ grid:
   # map_server thresholds on a cell's occupancy probability: occupied above, free below.
   occupied_threshold: 0.65
   free_threshold: 0.196
+
+# The DP-SLAM particle filter (--pipeline dpslam; core/dpslam/dpslam_filter.h). `offline_mapper
+# --describe dpslam` lists every option with its range.
+dpslam:
+  particles: 30
+  resolution: 0.05
+  # Resample when the effective sample size falls below this fraction of the particles.
+  resample_fraction: 0.5
+  # Longer beams only clear free space up to this distance (m); 0 = each scan's range_max.
+  max_usable_range: 15.0
+  no_return_clear_distance: 4.0
+  # Every n-th beam enters the particle weight (the penetration likelihood traces the whole beam).
+  weight_beam_stride: 4
+  # Odometry motion model (Probabilistic Robotics 5.4) of the sample scan matching starts from.
+  motion:
+    rot_per_rot: 0.05
+    rot_per_trans: 0.01
+    trans_per_trans: 0.05
+    trans_per_rot: 0.01
+  # DP-SLAM 2.0 laser penetration model.
+  observation:
+    range_sigma: 0.05
+    prior_distance: 0.5
+    prior_stops: 0.5
+    unexplained_fraction: 0.05
+    window_sigmas: 3.0
+  # Hill-climbing scan matcher of the improved proposal.
+  matcher:
+    enabled: true
+    linear_step: 0.05
+    angular_step: 0.025
+    refinements: 4
+    max_iterations: 60
+    endpoint_sigma: 0.05
+    beam_stride: 2

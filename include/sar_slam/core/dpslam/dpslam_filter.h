@@ -52,9 +52,8 @@ struct DpSlamOptions {
   /// Free space along a no-return beam is cleared up to this distance (m); 0 = not at all.
   double no_return_clear_distance = 4.0;
   int weight_beam_stride = 4;  ///< every n-th beam enters the particle weight
-  /// Motion noise after scan matching is usually much smaller than raw odometry's; these are the
-  /// noise of the proposal's starting sample.
-  MotionNoise motion{0.05, 0.02, 0.05, 0.02};
+  /// Noise of the odometry sample each particle's scan matching starts from.
+  MotionNoise motion;
   PenetrationModelOptions observation;
   ScanMatcherOptions matcher;
 
