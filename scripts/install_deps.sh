@@ -14,6 +14,8 @@ PACKAGES=(
   python3-rostest librostest-dev rviz python3-tf2-ros
   # algorithms
   libeigen3-dev libopencv-dev libpcl-dev liboctomap-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
+  # real stereo calibration pairs (/usr/share/mrpt/datasets/stereo-calib) for the stereo_calibrate test
+  mrpt-common
   # build and test
   build-essential cmake libgtest-dev python3-yaml python3-numpy
   # rendering rviz headless and taking screenshots
