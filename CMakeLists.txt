@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(catkin REQUIRED COMPONENTS
+  camera_calibration_parsers
   camera_info_manager
   cv_bridge
   diagnostic_msgs
@@ -18,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   rosbag
   roscpp
+  rosgraph_msgs
   roslib
   sensor_msgs
   std_msgs
@@ -38,6 +40,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    camera_calibration_parsers
     camera_info_manager
     cv_bridge
     diagnostic_msgs
@@ -47,6 +50,7 @@ catkin_package(
     nav_msgs
     rosbag
     roscpp
+    rosgraph_msgs
     roslib
     sensor_msgs
     std_msgs

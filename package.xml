@@ -13,11 +13,13 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>camera_calibration_parsers</depend>
   <depend>camera_info_manager</depend>
   <depend>cv_bridge</depend>
   <depend>image_transport</depend>
   <depend>rosbag</depend>
   <depend>roslib</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
