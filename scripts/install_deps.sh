@@ -9,7 +9,7 @@ PACKAGES=(
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev
   libvisualization-msgs-dev libstereo-msgs-dev libdiagnostic-msgs-dev libtf2-msgs-dev
   libstd-srvs-dev libtf2-ros-dev libtf2-geometry-msgs-dev librosbag-dev python3-rosbag
-  libcv-bridge-dev libimage-transport-dev libcamera-info-manager-dev libdiagnostic-updater-dev
+  libcv-bridge-dev libimage-transport-dev libcamera-info-manager-dev libcamera-calibration-parsers-dev libdiagnostic-updater-dev
   liblaser-geometry-dev libpcl-conversions-dev ros-robot-state-publisher
   python3-rostest librostest-dev rviz python3-tf2-ros
   # algorithms

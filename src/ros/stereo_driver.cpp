@@ -2,12 +2,28 @@
 
 #include "sar_slam/ros/node_constants.h"
 
+#include <camera_calibration_parsers/parse.h>
 #include <cv_bridge/cv_bridge.h>
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 
 namespace sar_slam::ros_bridge {
+
+core::Result<sensor_msgs::CameraInfo> ReadCalibrationUrl(const std::string& url) {
+  const std::string scheme = "file://";
+  if (url.rfind(scheme, 0) != 0) return core::Status::Error("calibration URL '" + url + "' is not file:///path.yaml");
+  const std::string path = url.substr(scheme.size());
+  std::string name;
+  sensor_msgs::CameraInfo info;
+  if (!std::ifstream(path).good()) return core::Status::Error("calibration file " + path + " does not exist or is unreadable");
+  if (!camera_calibration_parsers::readCalibration(path, name, info)) {
+    return core::Status::Error("calibration file " + path + " is not a camera_info YAML (stereo_calibrate writes them)");
+  }
+  if (info.K[0] == 0.0) return core::Status::Error("calibration file " + path + " has no camera matrix");
+  return info;
+}
 
 StereoDriver::StereoDriver(ros::NodeHandle nh, ros::NodeHandle private_nh, core::drivers::StereoDriverOptions options)
     : options_(std::move(options)),
@@ -27,8 +43,9 @@ core::Status StereoDriver::Start() {
   core::Status status;
   for (auto [info, url, side] : {std::tuple{&left_info_, options_.left_camera_info_url, "left"},
                                  std::tuple{&right_info_, options_.right_camera_info_url, "right"}}) {
-    if (url.empty()) {
-      status.Add(std::string(side) + "_camera_info_url is empty: give the calibration YAML as file:///path.yaml");
+    const core::Result<sensor_msgs::CameraInfo> read = ReadCalibrationUrl(url);
+    if (!read.ok()) {
+      status.Add(std::string(side) + "_camera_info_url: " + read.error());
     } else if (!info->validateURL(url) || !info->loadCameraInfo(url) || !info->isCalibrated()) {
       status.Add("cannot load the " + std::string(side) + " calibration from " + url +
                  ": check that the file exists and is a camera_info YAML (stereo_calibrate writes them)");

@@ -22,6 +22,12 @@
 
 namespace sar_slam::ros_bridge {
 
+/// Reads a camera_info_manager URL of a local file (file:///path.yaml or .ini) without a ROS
+/// master, so a driver can refuse a bad calibration before it advertises anything.
+/// @return the calibration, or what is wrong: not a file:// URL, a missing or unparsable file, an
+///         uncalibrated (all-zero) camera matrix.
+core::Result<sensor_msgs::CameraInfo> ReadCalibrationUrl(const std::string& url);
+
 struct StereoStats {
   std::size_t pairs_published = 0;
   std::size_t dropped_frames = 0;   ///< grabs that failed
