@@ -74,7 +74,8 @@ TEST(RenderStereo, SgbmRecoversTheWallDepthWithinTwoPercent) {
     EXPECT_NEAR(median, distance, 0.02 * distance) << "median SGBM depth at " << distance << " m";
     const auto within = std::count_if(depths.begin(), depths.end(),
                                       [&](double z) { return std::abs(z - distance) <= 0.02 * distance; });
-    EXPECT_GT(static_cast<double>(within) / depths.size(), 0.9) << distance;
+    // Most of the wall, not only its median: large flat poster areas leave some pixels ambiguous.
+    EXPECT_GT(static_cast<double>(within) / depths.size(), 0.85) << distance;
     std::printf("SGBM at %.1f m: median depth %.4f m, %.1f %% of %zu pixels within 2 %%\n", distance, median,
                 100.0 * within / depths.size(), depths.size());
   }

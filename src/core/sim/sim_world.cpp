@@ -116,10 +116,13 @@ std::vector<WorldHit> SimWorld::CastAll(const Eigen::Vector2d& origin, double an
     h.range = t;
     h.height = f.height;
     h.material = f.material;
-    h.u = f.u_at_a + s * e.norm();
     Eigen::Vector2d n(-e.y(), e.x());
     n.normalize();
-    h.normal = n.dot(d) > 0.0 ? Eigen::Vector2d(-n) : n;
+    // Seen from the side of the left-hand normal n, u (along a -> b) runs to the viewer's left and
+    // would print text mirrored, so it is negated there; from the other side it runs to the right.
+    const bool left_side = n.dot(d) < 0.0;
+    h.normal = left_side ? n : Eigen::Vector2d(-n);
+    h.u = (left_side ? -1.0 : 1.0) * (f.u_at_a + s * e.norm());
     h.kind = f.kind;
     h.object = f.object;
     hits.push_back(h);
