@@ -14,5 +14,5 @@ debris:
 objects:
   - {name: victim_corridor_end, class: victim, colour: [230, 170, 120], shape: box, size: [1.6, 0.5, 0.3], pose: [19.0, 8.5, 1.2]}
   - {name: victim_north, class: victim, colour: [200, 60, 60], shape: cylinder, size: [0.5, 0.5, 0.4], pose: [10.0, 13.5, 0.0]}
-  - {name: gas_cylinder, class: hazard, colour: [240, 220, 20], shape: cylinder, size: [0.3, 0.3, 1.0], pose: [16.0, 9.2, 0.0]}
+  - {name: gas_cylinder, class: hazard, colour: [240, 220, 20], shape: cylinder, size: [0.3, 0.3, 1.0], pose: [16.0, 7.6, 0.0]}
   - {name: hazard_sign, class: marker, colour: [255, 120, 0], shape: box, size: [0.5, 0.05, 0.5], pose: [6.0, 7.3, 0.0]}

@@ -150,7 +150,12 @@ TEST(ShippedScenes, LoadAndGiveSiftFeatures) {
       // The left camera 0.5 m along the leg, looking along it.
       const Eigen::Vector2d d = (to - from).normalized();
       const Eigen::Vector2d at = from + 0.5 * d;
-      EXPECT_GT(world.Clearance(at, 0.02), 0.3) << name << ": route leg from " << from.transpose();
+      // The whole leg keeps a Pioneer's footprint (0.3 m) clear of anything it cannot drive over.
+      for (double t = 0.0; t <= (to - from).norm(); t += 0.1) {
+        const Eigen::Vector2d p = from + t * d;
+        ASSERT_GT(world.Clearance(p, 0.02), 0.35) << name << ": route leg from " << from.transpose() << " at "
+                                                  << p.transpose();
+      }
       const cv::Mat image = RenderView(world, Pose2D(at.x(), at.y(), std::atan2(d.y(), d.x())), camera, nullptr);
       cv::Mat grey;
       cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);

@@ -1,3 +1,3 @@
-# In through the west entrance, down the main corridor to its east end, into the north dead end
-# and back out.
-waypoints: [[8.0, 8.5], [16.5, 8.5], [19.0, 9.6], [16.5, 8.5], [10.0, 9.0], [10.0, 12.5], [10.0, 9.0], [2.0, 8.5]]
+# In through the west entrance, down the main corridor past the fallen slab to its east end, into
+# the north dead end and back out.
+waypoints: [[8.0, 9.1], [16.5, 9.1], [18.0, 9.3], [16.5, 9.1], [10.0, 9.1], [10.0, 12.5], [10.0, 9.1], [2.0, 8.5]]

@@ -87,9 +87,15 @@ StepOutcome SimRobot::Step(const SimWorld& world, double dt) {
   const double clearance_now = world.Clearance(truth_.translation(), profile_.step_height);
   const double clearance_next = world.Clearance(next.translation(), profile_.step_height);
   if (clearance_next < profile_.footprint_radius && clearance_next < clearance_now) {
+    // The bumpers stop the wheels' common motion; turning on the spot moves no part of a circular
+    // footprint closer to anything, so the rotation goes on (a robot against a wall can turn away).
     outcome.collided = true;
-    v_ = w_ = 0.0;
+    v_ = 0.0;
     ++collisions_;
+    const DiffDriveStep turn{0.0, w_ * dt};
+    truth_ = IntegrateArc(truth_, turn);
+    odom_ = DriftOdometry(odom_, turn, drift_, rng_);
+    outcome.step = turn;
     return outcome;
   }
   truth_ = next;

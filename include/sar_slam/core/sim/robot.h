@@ -46,7 +46,7 @@ struct RobotProfile {
 
 /// What one Step did.
 struct StepOutcome {
-  bool collided = false;  ///< the move would have touched an obstacle: the robot stayed and stopped
+  bool collided = false;  ///< the move would have touched an obstacle: the robot only turned
   DiffDriveStep step;     ///< the true motion made
 };
 
@@ -60,8 +60,9 @@ class SimRobot {
 
   /// Advances by dt seconds: the velocity moves towards the command by at most accel * dt, the
   /// pose follows the arc of that velocity exactly (IntegrateArc), unless the footprint would
-  /// then touch a surface taller than step_height: then the robot stays where it is, its velocity
-  /// drops to zero and the collision is counted. The odometry integrates the true step with drift.
+  /// then touch a surface taller than step_height: then the robot does not translate, its linear
+  /// velocity drops to zero and the collision is counted; it still turns on the spot at its angular
+  /// velocity. The odometry integrates the true step with drift.
   StepOutcome Step(const SimWorld& world, double dt);
 
   const Pose2D& truth() const { return truth_; }
