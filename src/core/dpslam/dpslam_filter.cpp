@@ -68,12 +68,55 @@ double DpSlamFilter::CellStopRatio(const CellEvidence* e) const {
   return crossings > 0.0 ? e->stops / crossings : -1.0;
 }
 
+DpSlamFilter::RatioCache::RatioCache(const DpSlamFilter& filter, const AncestryGrid::View& view)
+    : filter_(filter), view_(view), slots_(4096, Slot{0, 0.0f, false}) {}
+
+namespace {
+
+std::uint64_t CellKey(const LatticeCell& cell) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cell.x())) << 32) |
+         static_cast<std::uint32_t>(cell.y());
+}
+
+std::size_t Hash(std::uint64_t key) {
+  key ^= key >> 33;  // a 64-bit finaliser (MurmurHash3's fmix64)
+  key *= 0xff51afd7ed558ccdULL;
+  key ^= key >> 33;
+  return static_cast<std::size_t>(key);
+}
+
+}  // namespace
+
+void DpSlamFilter::RatioCache::Grow() {
+  std::vector<Slot> old(slots_.size() * 2, Slot{0, 0.0f, false});
+  old.swap(slots_);
+  const std::size_t mask = slots_.size() - 1;
+  for (const Slot& s : old) {
+    if (!s.used) continue;
+    std::size_t i = Hash(s.key) & mask;
+    while (slots_[i].used) i = (i + 1) & mask;
+    slots_[i] = s;
+  }
+}
+
 double DpSlamFilter::RatioCache::Ratio(const LatticeCell& cell) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cell.x())) << 32) |
-                            static_cast<std::uint32_t>(cell.y());
-  const auto [it, inserted] = ratios_.try_emplace(key, 0.0f);
-  if (inserted) it->second = static_cast<float>(filter_.CellStopRatio(filter_.grid_.Find(view_, cell)));
-  return it->second;
+  const std::uint64_t key = CellKey(cell);
+  std::size_t mask = slots_.size() - 1;
+  std::size_t i = Hash(key) & mask;
+  while (slots_[i].used) {
+    if (slots_[i].key == key) return slots_[i].ratio;
+    i = (i + 1) & mask;
+  }
+  const float ratio = static_cast<float>(filter_.CellStopRatio(filter_.grid_.Find(view_, cell)));
+  if (2 * (used_ + 1) > slots_.size()) {  // keep the load below one half
+    Grow();
+    mask = slots_.size() - 1;
+    i = Hash(key) & mask;
+    while (slots_[i].used) i = (i + 1) & mask;
+  }
+  slots_[i] = Slot{key, ratio, true};
+  ++used_;
+  return ratio;
 }
 
 double DpSlamFilter::EndpointScore(RatioCache& cache, const Pose2D& base, const LaserScan& scan,

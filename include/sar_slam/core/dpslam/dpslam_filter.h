@@ -23,7 +23,6 @@
 #include "sar_slam/core/sensors/laser_scan.h"
 
 #include <cstdint>
-#include <unordered_map>
 #include <memory>
 #include <random>
 #include <vector>
@@ -97,15 +96,23 @@ class DpSlamFilter {
   // grid walks the cell's entries.
   class RatioCache {
    public:
-    RatioCache(const DpSlamFilter& filter, const AncestryGrid::View& view) : filter_(filter), view_(view) {
-      ratios_.reserve(8192);
-    }
+    RatioCache(const DpSlamFilter& filter, const AncestryGrid::View& view);
     double Ratio(const LatticeCell& cell);
 
    private:
+    void Grow();
+
     const DpSlamFilter& filter_;
     const AncestryGrid::View& view_;
-    std::unordered_map<std::uint64_t, float> ratios_;
+    // Open addressing with linear probing: a matching step touches a few thousand cells, and
+    // std::unordered_map's node allocations cost more than the lookups they save.
+    struct Slot {
+      std::uint64_t key;
+      float ratio;
+      bool used;
+    };
+    std::vector<Slot> slots_;
+    std::size_t used_ = 0;
   };
 
   double EndpointScore(RatioCache& cache, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
