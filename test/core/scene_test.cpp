@@ -135,7 +135,13 @@ TEST_F(SceneFiles, Routes) {
 // Every shipped scene loads, its route stays in free space, and its rendered views are rich enough
 // for SIFT (Lowe 2004): a median of at least 300 keypoints per frame along the route.
 TEST(ShippedScenes, LoadAndGiveSiftFeatures) {
-  const std::vector<std::string> names = {"office_loop", "collapsed_building", "large_hall"};
+  // Every scene in config/scenes/, and at least the three the project promises.
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(test::SourcePath("config/scenes"))) {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"collapsed_building", "large_hall", "office_loop"}));
   StereoCameraOptions camera;
   auto sift = cv::SIFT::create();
   for (const std::string& name : names) {

@@ -22,7 +22,7 @@ TEST(Simulator, SensorRatesAndStampsInSimulatedTime) {
     stereo += last.stereo_due;
   }
   EXPECT_EQ(laser, 30);
-  EXPECT_EQ(odom, 60);
+  EXPECT_EQ(odom, 75);
   EXPECT_EQ(stereo, 0);
   EXPECT_DOUBLE_EQ(last.stamp, 1700000000.0 + 3.0);
   const LaserScan scan = sim.Scan();

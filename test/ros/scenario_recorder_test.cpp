@@ -52,9 +52,9 @@ TEST(RecordScenario, SameSeedGivesAnIdenticalBag) {
   ScenarioOptions other = Options(8);
   other.sim.stereo_rate = 0.0;
   RecordScenario(scene, other, c);
-  // 2 s at 10 Hz laser, 20 Hz odometry, 2 Hz stereo.
+  // 2 s at 10 Hz laser, 25 Hz odometry, 2 Hz stereo.
   EXPECT_EQ(s.scans, 20u);
-  EXPECT_EQ(s.odometry, 40u);
+  EXPECT_EQ(s.odometry, 50u);
   EXPECT_EQ(s.stereo_pairs, 4u);
   EXPECT_EQ(s.collisions, 0u);
   const std::string bytes_a = Bytes(a);
@@ -114,7 +114,7 @@ TEST(RecordScenario, BagHoldsScanOdomTfStereoAndGroundTruth) {
     }
   }
   EXPECT_EQ(counts["/scan"], 20);
-  EXPECT_EQ(counts["/ground_truth/odom"], 40);
+  EXPECT_EQ(counts["/ground_truth/odom"], 50);
   EXPECT_EQ(counts[kStereoRightCompressedTopic], 4);
   EXPECT_EQ(counts[kStereoLeftCameraInfoTopic], 4);
   EXPECT_EQ(counts[kGroundTruthObjectsTopic], 1);

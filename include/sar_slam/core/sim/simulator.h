@@ -23,7 +23,7 @@ struct SimulatorOptions {
   int seed = 1;                           ///< sensor noise and odometry drift
   double physics_rate = 50.0;             ///< Hz, robot integration steps
   double laser_rate = 10.0;               ///< Hz (URG-04LX: 10)
-  double odom_rate = 20.0;                ///< Hz
+  double odom_rate = 25.0;                ///< Hz (a divisor of physics_rate: evenly spaced)
   double stereo_rate = 2.0;               ///< Hz, 0 disables the camera
   double start_stamp = 1700000000.0;      ///< s, the first tick's time (ROS time 0 means unset)
   // Odometry drift (drive.h): systematic scale and heading errors, random walk per metre / radian.
