@@ -8,7 +8,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-find_package(catkin REQUIRED COMPONENTS
+# The catkin packages the libraries use; exported unchanged, so they are listed once.
+set(SAR_SLAM_CATKIN_PACKAGES
   camera_calibration_parsers
   camera_info_manager
   cv_bridge
@@ -30,6 +31,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
   visualization_msgs
 )
+find_package(catkin REQUIRED COMPONENTS ${SAR_SLAM_CATKIN_PACKAGES})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS calib3d core features2d imgproc imgcodecs videoio)
 find_package(PkgConfig REQUIRED)
@@ -39,27 +41,7 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS
-    camera_calibration_parsers
-    camera_info_manager
-    cv_bridge
-    diagnostic_msgs
-    diagnostic_updater
-    geometry_msgs
-    image_transport
-    nav_msgs
-    rosbag
-    roscpp
-    rosgraph_msgs
-    roslib
-    sensor_msgs
-    std_msgs
-    std_srvs
-    tf2
-    tf2_geometry_msgs
-    tf2_msgs
-    tf2_ros
-    visualization_msgs
+  CATKIN_DEPENDS ${SAR_SLAM_CATKIN_PACKAGES}
   DEPENDS EIGEN3 OpenCV
 )
 
