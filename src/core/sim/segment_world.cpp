@@ -79,17 +79,22 @@ LaserProfile LaserProfile::SickLms200(int beams) {
   return p;
 }
 
-LaserScan SimulateScan(const SegmentWorld& world, const Pose2D& sensor_pose, const LaserProfile& profile,
-                       double stamp, std::mt19937_64* rng) {
+LaserScan LaserProfile::EmptyScan(double stamp) const {
   LaserScan scan;
   scan.stamp = stamp;
-  scan.angle_min = static_cast<float>(profile.angle_min);
-  scan.angle_increment = static_cast<float>(profile.angle_increment);
-  scan.scan_time = static_cast<float>(profile.scan_time);
-  scan.time_increment = static_cast<float>(profile.scan_time / 1024.0);
-  scan.range_min = static_cast<float>(profile.range_min);
-  scan.range_max = static_cast<float>(profile.range_max);
-  scan.ranges.resize(static_cast<std::size_t>(profile.beams));
+  scan.angle_min = static_cast<float>(angle_min);
+  scan.angle_increment = static_cast<float>(angle_increment);
+  scan.scan_time = static_cast<float>(scan_time);
+  scan.time_increment = static_cast<float>(scan_time / 1024.0);
+  scan.range_min = static_cast<float>(range_min);
+  scan.range_max = static_cast<float>(range_max);
+  scan.ranges.assign(static_cast<std::size_t>(beams), std::numeric_limits<float>::infinity());
+  return scan;
+}
+
+LaserScan SimulateScan(const SegmentWorld& world, const Pose2D& sensor_pose, const LaserProfile& profile,
+                       double stamp, std::mt19937_64* rng) {
+  LaserScan scan = profile.EmptyScan(stamp);
   std::normal_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < profile.beams; ++i) {
     const double angle = sensor_pose.theta + profile.angle_min + i * profile.angle_increment;

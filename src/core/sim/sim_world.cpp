@@ -173,15 +173,7 @@ double SimWorld::Clearance(const Eigen::Vector2d& point, double min_height) cons
 
 LaserScan SimulateScan(const SimWorld& world, const Pose2D& sensor_pose, const LaserProfile& profile,
                        double laser_height, double stamp, std::mt19937_64* rng) {
-  LaserScan scan;
-  scan.stamp = stamp;
-  scan.angle_min = static_cast<float>(profile.angle_min);
-  scan.angle_increment = static_cast<float>(profile.angle_increment);
-  scan.scan_time = static_cast<float>(profile.scan_time);
-  scan.time_increment = static_cast<float>(profile.scan_time / 1024.0);
-  scan.range_min = static_cast<float>(profile.range_min);
-  scan.range_max = static_cast<float>(profile.range_max);
-  scan.ranges.resize(static_cast<std::size_t>(profile.beams));
+  LaserScan scan = profile.EmptyScan(stamp);
   std::normal_distribution<double> unit(0.0, 1.0);
   const double cos_dropout = std::cos(profile.grazing_dropout_angle);
   for (int i = 0; i < profile.beams; ++i) {

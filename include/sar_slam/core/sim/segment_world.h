@@ -60,6 +60,10 @@ struct LaserProfile {
   static LaserProfile HokuyoUrg04lx();
   /// SICK LMS200: 180 deg, 181 or 361 beams, up to 80 m.
   static LaserProfile SickLms200(int beams);
+
+  /// A scan with this profile's geometry and timing at `stamp` and `beams` ranges, all +inf (no
+  /// return) until the caller casts them.
+  LaserScan EmptyScan(double stamp) const;
 };
 
 /// The scan the profile measures at `sensor_pose`. A beam that hits nothing within range_max reads
