@@ -135,6 +135,70 @@ TEST(AncestryGrid, RandomResamplingMatchesPrivateMapsAndStaysMinimal) {
   }
 }
 
+// Accumulate adds each particle's increments to what its view showed, as a private map per particle
+// would; on 1, 2 or 4 threads the grids are identical, down to the bytes of their state files.
+TEST(AncestryGrid, AccumulateAddsToEachViewAndDoesNotDependOnTheThreadCount) {
+  constexpr int kParticles = 9;
+  std::string first_file;
+  for (const int threads : {1, 2, 4}) {
+    std::mt19937 prng(3);
+    AncestryGrid grid(0.05);
+    std::vector<NodeId> ids;
+    std::vector<CellMap> maps(kParticles);
+    const NodeId root = grid.AddRoot();
+    for (int i = 0; i < kParticles; ++i) ids.push_back(grid.AddChild(root));
+    ids = grid.Prune(ids);
+    std::uniform_int_distribution<int> pick(0, kParticles - 1), coord(-40, 40), cells_per_step(0, 60);
+    std::uniform_real_distribution<float> value(0.0f, 1.0f);
+    for (int step = 0; step < 40; ++step) {
+      std::vector<NodeId> next_ids;
+      std::vector<CellMap> next_maps;
+      std::vector<AncestryGrid::View> views;
+      std::vector<CellIncrements> increments(kParticles);
+      for (int i = 0; i < kParticles; ++i) {
+        // Every other step without resampling: the particles keep their leaves.
+        const int parent = step % 2 == 0 ? pick(prng) : i;
+        next_ids.push_back(step % 2 == 0 ? grid.AddChild(ids[parent]) : ids[i]);
+        next_maps.push_back(maps[parent]);
+      }
+      for (int i = 0; i < kParticles; ++i) {
+        views.push_back(grid.MakeView(next_ids[i]));
+        CellMap added;
+        for (int k = cells_per_step(prng); k > 0; --k) added[{coord(prng), coord(prng)}] = {value(prng), value(prng)};
+        for (const auto& [cell, delta] : added) {
+          increments[i].Add(LatticeCell(cell.first, cell.second), delta);
+          CellEvidence& e = next_maps[i][cell];
+          e.distance += delta.distance;
+          e.stops += delta.stops;
+        }
+      }
+      grid.Accumulate(views, increments, threads);
+      ids = grid.Prune(next_ids);
+      maps = next_maps;
+      ASSERT_EQ(grid.CheckInvariants(), "") << "step " << step;
+      for (int i = 0; i < kParticles; ++i) {
+        const auto view = grid.MakeView(ids[i]);
+        for (const auto& [cell, e] : maps[i]) {
+          const CellEvidence* seen = grid.Find(view, {cell.first, cell.second});
+          ASSERT_NE(seen, nullptr) << "particle " << i << ", step " << step;
+          ASSERT_FLOAT_EQ(seen->distance, e.distance) << "particle " << i << ", step " << step;
+          ASSERT_FLOAT_EQ(seen->stops, e.stops) << "particle " << i << ", step " << step;
+        }
+      }
+    }
+    EXPECT_THROW(grid.Accumulate({grid.MakeView(ids[0]), grid.MakeView(ids[0])}, std::vector<CellIncrements>(2), threads),
+                 std::invalid_argument);
+    std::stringstream file;
+    BinaryWriter out(file);
+    grid.Save(out);
+    if (threads == 1) {
+      first_file = file.str();
+    } else {
+      EXPECT_EQ(file.str(), first_file) << threads << " threads";
+    }
+  }
+}
+
 // A saved and loaded grid is the same grid: every particle sees the same evidence everywhere, and
 // it goes on identically (the same node ids are handed out next).
 TEST(AncestryGrid, SaveAndLoadKeepTreeGridAndIds) {

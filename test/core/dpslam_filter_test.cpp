@@ -69,6 +69,34 @@ TEST(DpSlamFilter, SameSeedSameTrajectory) {
 // holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
 // random engine). The restored filter is built with another seed on purpose: the seed must come
 // from the file.
+// The particles' steps run on several threads; their number changes nothing, not even the bytes of
+// the state file (the grid's cell lists included).
+TEST(DpSlamFilter, ThreadCountChangesNothing) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions drive;
+  drive.drift.scale_error = 0.03;
+  drive.seed = 2;
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  frames.resize(90);
+  std::string first_state;
+  for (const int threads : {1, 2, 3}) {
+    DpSlamOptions options;
+    options.particles = 8;
+    options.resample_fraction = 0.9;
+    options.threads = threads;
+    DpSlamFilter filter(options, 4);
+    for (std::size_t i = 0; i < frames.size(); i += 3) filter.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+    EXPECT_GT(filter.resamplings(), 2u);
+    std::stringstream state;
+    ASSERT_TRUE(filter.SaveState(state).ok());
+    if (threads == 1) {
+      first_state = state.str();
+    } else {
+      EXPECT_EQ(state.str(), first_state) << threads << " threads";
+    }
+  }
+}
+
 TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;

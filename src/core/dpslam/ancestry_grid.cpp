@@ -9,9 +9,6 @@ namespace sar_slam::core {
 
 namespace {
 
-// Growing the dense cell array adds this many cells beyond what is needed on each side it grows.
-constexpr int kGrowthMargin = 64;
-
 // Entry lists shrink when most of their room is unused: a cell every particle once observed keeps
 // room for 2P entries after the lineages died out otherwise, and the memory figure counts it.
 template <typename Entries>
@@ -27,6 +24,30 @@ auto FindEntry(Entries& entries, NodeId node) {
 }
 
 }  // namespace
+
+void GrowLatticeBox(const LatticeCell& cell, LatticeCell* min, LatticeCell* size) {
+  constexpr int kGrowthMargin = 64;
+  const bool empty = size->x() == 0;
+  LatticeCell lo = empty ? cell : *min;
+  LatticeCell hi = empty ? LatticeCell(cell + LatticeCell(1, 1)) : LatticeCell(*min + *size);
+  for (int axis = 0; axis < 2; ++axis) {
+    if (cell[axis] < lo[axis] || empty) lo[axis] = cell[axis] - kGrowthMargin;
+    if (cell[axis] >= hi[axis] || empty) hi[axis] = cell[axis] + 1 + kGrowthMargin;
+  }
+  *min = lo;
+  *size = hi - lo;
+}
+
+void CellIncrements::Add(const LatticeCell& cell, const CellEvidence& delta) {
+  if (size_ == 0) {
+    min_ = max_ = cell;
+  } else {
+    min_ = min_.cwiseMin(cell);
+    max_ = max_.cwiseMax(cell);
+  }
+  stripes_[Stripe(cell)].push_back({cell, delta});
+  ++size_;
+}
 
 AncestryGrid::AncestryGrid(double resolution) : resolution_(resolution) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
@@ -51,7 +72,7 @@ NodeId AncestryGrid::NewNode(NodeId parent) {
   n.parent = parent;
   n.children = 0;
   n.in_use = true;
-  n.cells.clear();
+  n.ClearCells();
   return id;
 }
 
@@ -76,13 +97,8 @@ const std::vector<AncestryGrid::Entry>* AncestryGrid::CellEntries(const LatticeC
 
 std::vector<AncestryGrid::Entry>& AncestryGrid::GrowTo(const LatticeCell& cell) {
   if (std::vector<Entry>* existing = CellEntries(cell)) return *existing;
-  LatticeCell lo = size_.x() == 0 ? cell : min_;
-  LatticeCell hi = size_.x() == 0 ? LatticeCell(cell + LatticeCell(1, 1)) : LatticeCell(min_ + size_);
-  for (int axis = 0; axis < 2; ++axis) {
-    if (cell[axis] < lo[axis] || size_.x() == 0) lo[axis] = cell[axis] - kGrowthMargin;
-    if (cell[axis] >= hi[axis] || size_.x() == 0) hi[axis] = cell[axis] + 1 + kGrowthMargin;
-  }
-  const LatticeCell new_size = hi - lo;
+  LatticeCell lo = min_, new_size = size_;
+  GrowLatticeBox(cell, &lo, &new_size);
   std::vector<std::vector<Entry>> grown(static_cast<std::size_t>(new_size.x()) * new_size.y());
   const LatticeCell shift = min_ - lo;
   for (int row = 0; row < size_.y(); ++row) {
@@ -97,17 +113,55 @@ std::vector<AncestryGrid::Entry>& AncestryGrid::GrowTo(const LatticeCell& cell) 
   return *CellEntries(cell);
 }
 
-void AncestryGrid::Write(NodeId node, const LatticeCell& cell, const CellEvidence& evidence) {
-  std::vector<Entry>& entries = GrowTo(cell);
+bool AncestryGrid::SetEntry(std::vector<Entry>& entries, NodeId node, const CellEvidence& evidence) {
   auto it = std::lower_bound(entries.begin(), entries.end(), node,
                              [](const Entry& e, NodeId id) { return e.node < id; });
   if (it != entries.end() && it->node == node) {
     it->evidence = evidence;
-    return;
+    return false;
   }
   entries.insert(it, Entry{node, evidence});
-  nodes_[node].cells.push_back(cell);
-  ++entries_;
+  return true;
+}
+
+void AncestryGrid::Write(NodeId node, const LatticeCell& cell, const CellEvidence& evidence) {
+  if (SetEntry(GrowTo(cell), node, evidence)) {
+    nodes_[node].cells[CellIncrements::Stripe(cell)].push_back(cell);
+    ++entries_;
+  }
+}
+
+void AncestryGrid::Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments,
+                              int threads) {
+  if (views.size() != increments.size()) throw std::invalid_argument("Accumulate: one increment list per view");
+  RequireDistinctLeaves(*this, views, nodes_.size());
+  // Grow the box once for all of them, so that the parallel part never reallocates it.
+  for (const CellIncrements& inc : increments) {
+    if (inc.size() == 0) continue;
+    GrowTo(inc.min());
+    GrowTo(inc.max());
+  }
+  threads_ = std::max(threads, 1);
+  const std::size_t particles = views.size();
+  std::size_t added = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) reduction(+ : added)
+  for (int s = 0; s < CellIncrements::kStripes; ++s) {
+    for (std::size_t k = 0; k < particles; ++k) {
+      const NodeId leaf = views[k].leaf();
+      std::vector<LatticeCell>& listed = nodes_[leaf].cells[s];
+      for (const CellIncrements::Item& item : increments[k].stripe(s)) {
+        const CellEvidence* now = Find(views[k], item.cell);
+        CellEvidence next = now != nullptr ? *now : CellEvidence{};
+        next.distance += item.delta.distance;
+        next.stops += item.delta.stops;
+        if (SetEntry(*CellEntries(item.cell), leaf, next)) {
+          listed.push_back(item.cell);
+          ++added;
+        }
+      }
+    }
+  }
+  entries_ += added;
 }
 
 AncestryGrid::View AncestryGrid::MakeView(NodeId leaf) const {
@@ -150,49 +204,72 @@ const CellEvidence* AncestryGrid::Find(const View& view, const LatticeCell& cell
   return best;
 }
 
-void AncestryGrid::RemoveNode(NodeId node) {
-  Node& n = nodes_[node];
-  for (const LatticeCell& cell : n.cells) {
-    std::vector<Entry>* entries = CellEntries(cell);
-    auto it = FindEntry(*entries, node);
-    entries->erase(it);
-    ReleaseSpare(*entries);
-    --entries_;
+std::size_t AncestryGrid::Node::CellCount() const {
+  std::size_t n = 0;
+  for (const auto& stripe : cells) n += stripe.size();
+  return n;
+}
+
+void AncestryGrid::Node::ClearCells() {
+  for (auto& stripe : cells) {
+    stripe.clear();
+    stripe.shrink_to_fit();
   }
-  n.cells.clear();
-  n.cells.shrink_to_fit();
-  n.in_use = false;
-  n.children = 0;
-  n.parent = kNoNode;
-  free_.push_back(node);
+}
+
+void AncestryGrid::RemoveNodes(const std::vector<NodeId>& nodes) {
+  std::size_t removed = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) reduction(+ : removed)
+  for (int s = 0; s < CellIncrements::kStripes; ++s) {
+    for (NodeId node : nodes) {
+      for (const LatticeCell& cell : nodes_[node].cells[s]) {
+        std::vector<Entry>* entries = CellEntries(cell);
+        entries->erase(FindEntry(*entries, node));
+        ReleaseSpare(*entries);
+        ++removed;
+      }
+    }
+  }
+  entries_ -= removed;
+  for (NodeId node : nodes) {
+    Node& n = nodes_[node];
+    n.ClearCells();
+    n.in_use = false;
+    n.children = 0;
+    n.parent = kNoNode;
+    free_.push_back(node);
+  }
 }
 
 void AncestryGrid::MoveEntries(NodeId from, NodeId to, bool from_is_newer) {
   Node& src = nodes_[from];
   Node& dst = nodes_[to];
-  for (const LatticeCell& cell : src.cells) {
-    std::vector<Entry>& entries = *CellEntries(cell);
-    auto s = FindEntry(entries, from);
-    const CellEvidence moved = s->evidence;
-    entries.erase(s);
-    ReleaseSpare(entries);
-    auto d = FindEntry(entries, to);
-    if (d != entries.end()) {
-      if (from_is_newer) d->evidence = moved;
-      --entries_;
-      continue;
+  std::size_t dropped = 0;  // entries of `from` where `to` had one too
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) reduction(+ : dropped)
+  for (int s = 0; s < CellIncrements::kStripes; ++s) {
+    for (const LatticeCell& cell : src.cells[s]) {
+      std::vector<Entry>& entries = *CellEntries(cell);
+      auto from_entry = FindEntry(entries, from);
+      const CellEvidence moved = from_entry->evidence;
+      entries.erase(from_entry);
+      ReleaseSpare(entries);
+      auto to_entry = FindEntry(entries, to);
+      if (to_entry != entries.end()) {
+        if (from_is_newer) to_entry->evidence = moved;
+        ++dropped;
+        continue;
+      }
+      SetEntry(entries, to, moved);
+      dst.cells[s].push_back(cell);
     }
-    auto pos = std::lower_bound(entries.begin(), entries.end(), to, [](const Entry& e, NodeId id) { return e.node < id; });
-    entries.insert(pos, Entry{to, moved});
-    dst.cells.push_back(cell);
   }
-  src.cells.clear();
-  src.cells.shrink_to_fit();
+  entries_ -= dropped;
+  src.ClearCells();
 }
 
 NodeId AncestryGrid::MergeWithOnlyChild(NodeId node, NodeId child) {
   // Move the smaller cell list; the child's entries are newer wherever both observed a cell.
-  const bool child_into_parent = nodes_[child].cells.size() <= nodes_[node].cells.size();
+  const bool child_into_parent = nodes_[child].CellCount() <= nodes_[node].CellCount();
   const NodeId survivor = child_into_parent ? node : child;
   const NodeId gone = child_into_parent ? child : node;
   MoveEntries(gone, survivor, /*from_is_newer=*/child_into_parent);
@@ -225,9 +302,11 @@ std::vector<NodeId> AncestryGrid::Prune(const std::vector<NodeId>& particles) {
     for (NodeId n = p; n != kNoNode && !needed[n]; n = nodes_[n].parent) needed[n] = 1;
   }
   // 2. Remove the rest, with their grid entries.
+  std::vector<NodeId> dead;
   for (NodeId n = 0; n < nodes_.size(); ++n) {
-    if (nodes_[n].in_use && !needed[n]) RemoveNode(n);
+    if (nodes_[n].in_use && !needed[n]) dead.push_back(n);
   }
+  RemoveNodes(dead);
   // 3. Recount children among the survivors.
   for (Node& n : nodes_) n.children = 0;
   for (NodeId n = 0; n < nodes_.size(); ++n) {
@@ -268,11 +347,13 @@ void AncestryGrid::Save(BinaryWriter& out) const {
     out.Put(n.parent);
     out.Put(n.children);
     out.Put<std::uint8_t>(n.in_use ? 1 : 0);
-    // The node's cells in its own list order, each with the node's entry there.
-    out.Put<std::uint64_t>(n.cells.size());
-    for (const LatticeCell& cell : n.cells) {
-      out.Put<std::int32_t>(cell.x());
-      out.Put<std::int32_t>(cell.y());
+    // The node's cells, stripe by stripe in each stripe's list order.
+    out.Put<std::uint64_t>(n.CellCount());
+    for (const auto& stripe : n.cells) {
+      for (const LatticeCell& cell : stripe) {
+        out.Put<std::int32_t>(cell.x());
+        out.Put<std::int32_t>(cell.y());
+      }
     }
   }
   out.Put<std::uint64_t>(free_.size());
@@ -308,10 +389,12 @@ Result<AncestryGrid> AncestryGrid::Load(BinaryReader& in) {
     n.parent = in.Get<NodeId>("node parent");
     n.children = in.Get<std::uint32_t>("node children");
     n.in_use = in.Get<std::uint8_t>("node flag") != 0;
-    n.cells.resize(in.GetCount("node cells", kMaxCells));
-    for (LatticeCell& cell : n.cells) {
+    const std::uint64_t cells = in.GetCount("node cells", kMaxCells);
+    for (std::uint64_t k = 0; k < cells && !in.failed(); ++k) {
+      LatticeCell cell;
       cell.x() = in.Get<std::int32_t>("node cell");
       cell.y() = in.Get<std::int32_t>("node cell");
+      n.cells[CellIncrements::Stripe(cell)].push_back(cell);
     }
     if (in.failed()) return in.status();
   }
@@ -366,7 +449,9 @@ std::size_t AncestryGrid::MaxDepth() const {
 std::size_t AncestryGrid::MemoryBytes() const {
   std::size_t bytes = cells_.capacity() * sizeof(std::vector<Entry>) + nodes_.capacity() * sizeof(Node);
   for (const auto& c : cells_) bytes += c.capacity() * sizeof(Entry);
-  for (const Node& n : nodes_) bytes += n.cells.capacity() * sizeof(LatticeCell);
+  for (const Node& n : nodes_) {
+    for (const auto& stripe : n.cells) bytes += stripe.capacity() * sizeof(LatticeCell);
+  }
   return bytes;
 }
 
@@ -377,21 +462,27 @@ std::string AncestryGrid::CheckInvariants() const {
   for (NodeId n = 0; n < nodes_.size(); ++n) {
     const Node& node = nodes_[n];
     if (!node.in_use) {
-      if (!node.cells.empty()) return "free node " + std::to_string(n) + " still lists cells";
+      if (node.CellCount() != 0) return "free node " + std::to_string(n) + " still lists cells";
       continue;
     }
     if (node.parent != kNoNode) {
       if (!IsNode(node.parent)) return "node " + std::to_string(n) + " has a removed parent";
       ++children[node.parent];
     }
-    for (const LatticeCell& cell : node.cells) {
-      const std::vector<Entry>* entries = CellEntries(cell);
-      if (entries == nullptr || FindEntry(*entries, n) == entries->end()) {
-        problem << "node " << n << " lists cell (" << cell.x() << ", " << cell.y() << ") without an entry there";
-        return problem.str();
+    for (int s = 0; s < CellIncrements::kStripes; ++s) {
+      for (const LatticeCell& cell : node.cells[s]) {
+        const std::vector<Entry>* entries = CellEntries(cell);
+        if (entries == nullptr || FindEntry(*entries, n) == entries->end()) {
+          problem << "node " << n << " lists cell (" << cell.x() << ", " << cell.y() << ") without an entry there";
+          return problem.str();
+        }
+        if (CellIncrements::Stripe(cell) != s) {
+          problem << "node " << n << " lists cell (" << cell.x() << ", " << cell.y() << ") in the wrong stripe";
+          return problem.str();
+        }
       }
     }
-    counted += node.cells.size();
+    counted += node.CellCount();
   }
   for (NodeId n = 0; n < nodes_.size(); ++n) {
     if (nodes_[n].in_use && children[n] != nodes_[n].children) {

@@ -11,27 +11,9 @@ namespace sar_slam::core {
 
 namespace {
 
-// AncestryGrid's growth rule (ancestry_grid.cpp): a box that must grow adds this many cells beyond
-// the new cell on each side it grows, so a map is reallocated every few metres of travel, not every
-// scan, and both stores report the same bounds for the same writes.
-constexpr int kGrowthMargin = 64;
-
 bool Contains(const LatticeCell& min, const LatticeCell& size, const LatticeCell& cell) {
   const LatticeCell rel = cell - min;
   return rel.x() >= 0 && rel.y() >= 0 && rel.x() < size.x() && rel.y() < size.y();
-}
-
-// The box [min, min + size) grown to hold `cell`.
-void GrowBox(const LatticeCell& cell, LatticeCell* min, LatticeCell* size) {
-  const bool empty = size->x() == 0;
-  LatticeCell lo = empty ? cell : *min;
-  LatticeCell hi = empty ? LatticeCell(cell + LatticeCell(1, 1)) : LatticeCell(*min + *size);
-  for (int axis = 0; axis < 2; ++axis) {
-    if (cell[axis] < lo[axis] || empty) lo[axis] = cell[axis] - kGrowthMargin;
-    if (cell[axis] >= hi[axis] || empty) hi[axis] = cell[axis] + 1 + kGrowthMargin;
-  }
-  *min = lo;
-  *size = hi - lo;
 }
 
 std::size_t Index(const LatticeCell& min, const LatticeCell& size, const LatticeCell& cell) {
@@ -112,11 +94,14 @@ void MapCopyGrid::Write(NodeId node, const LatticeCell& cell, const CellEvidence
     throw std::invalid_argument("Write: node " + std::to_string(node) +
                                 " has children, whose maps were copied from it already");
   }
-  if (!Contains(min_, size_, cell)) GrowBox(cell, &min_, &size_);
-  Map& map = nodes_[node].map;
+  if (!Contains(min_, size_, cell)) GrowLatticeBox(cell, &min_, &size_);
+  if (SetCell(nodes_[node].map, cell, evidence)) ++entries_;
+}
+
+bool MapCopyGrid::SetCell(Map& map, const LatticeCell& cell, const CellEvidence& evidence) {
   if (!Contains(map.min, map.size, cell)) {
     LatticeCell min = map.min, size = map.size;
-    GrowBox(cell, &min, &size);
+    GrowLatticeBox(cell, &min, &size);
     std::vector<CellEvidence> evidence_grown(static_cast<std::size_t>(size.x()) * size.y());
     std::vector<std::uint8_t> observed_grown(evidence_grown.size(), 0);
     for (int row = 0; row < map.size.y(); ++row) {
@@ -132,11 +117,40 @@ void MapCopyGrid::Write(NodeId node, const LatticeCell& cell, const CellEvidence
   }
   const std::size_t i = Index(map.min, map.size, cell);
   map.evidence[i] = evidence;
-  if (!map.observed[i]) {
-    map.observed[i] = 1;
-    ++map.entries;
-    ++entries_;
+  if (map.observed[i]) return false;
+  map.observed[i] = 1;
+  ++map.entries;
+  return true;
+}
+
+void MapCopyGrid::Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments,
+                             int threads) {
+  if (views.size() != increments.size()) throw std::invalid_argument("Accumulate: one increment list per view");
+  RequireDistinctLeaves(*this, views, nodes_.size());
+  // The shared bounds grow as AncestryGrid's do; then every particle writes its own map only.
+  for (const CellIncrements& inc : increments) {
+    if (inc.size() == 0) continue;
+    for (const LatticeCell& corner : {inc.min(), inc.max()}) {
+      if (!Contains(min_, size_, corner)) GrowLatticeBox(corner, &min_, &size_);
+    }
   }
+  std::vector<std::size_t> added(views.size(), 0);
+  const int count = static_cast<int>(views.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(threads, 1))
+  for (int k = 0; k < count; ++k) {
+    const View& view = views[static_cast<std::size_t>(k)];
+    Map& map = nodes_[view.leaf()].map;
+    for (int s = 0; s < CellIncrements::kStripes; ++s) {
+      for (const CellIncrements::Item& item : increments[static_cast<std::size_t>(k)].stripe(s)) {
+        const CellEvidence* now = Find(view, item.cell);
+        CellEvidence next = now != nullptr ? *now : CellEvidence{};
+        next.distance += item.delta.distance;
+        next.stops += item.delta.stops;
+        if (SetCell(map, item.cell, next)) ++added[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  for (std::size_t a : added) entries_ += a;
 }
 
 MapCopyGrid::View MapCopyGrid::MakeView(NodeId leaf) const {

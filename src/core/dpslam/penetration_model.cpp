@@ -1,53 +1,15 @@
 #include "sar_slam/core/dpslam/penetration_model.h"
 
-#include <limits>
 #include <stdexcept>
 
 namespace sar_slam::core {
 
 std::vector<RayCell> TraverseRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution) {
   std::vector<RayCell> out;
-  const Eigen::Vector2d delta = to - from;
-  const double length = delta.norm();
-  LatticeCell cell(static_cast<int>(std::floor(from.x() / resolution)), static_cast<int>(std::floor(from.y() / resolution)));
-  if (length == 0.0) return out;
-  const Eigen::Vector2d dir = delta / length;
-  // Per axis: the step direction, the distance along the ray to the next cell border, and the
-  // distance between borders.
-  int step[2];
-  double next[2], spacing[2];
-  for (int a = 0; a < 2; ++a) {
-    if (dir[a] > 0.0) {
-      step[a] = 1;
-      next[a] = ((cell[a] + 1) * resolution - from[a]) / dir[a];
-      spacing[a] = resolution / dir[a];
-    } else if (dir[a] < 0.0) {
-      step[a] = -1;
-      next[a] = (cell[a] * resolution - from[a]) / dir[a];
-      spacing[a] = -resolution / dir[a];
-    } else {
-      step[a] = 0;
-      next[a] = std::numeric_limits<double>::infinity();
-      spacing[a] = std::numeric_limits<double>::infinity();
-    }
-  }
-  double travelled = 0.0;
-  while (true) {
-    const int axis = next[0] < next[1] ? 0 : 1;
-    const double exit = std::min(next[axis], length);
-    if (exit > travelled) out.push_back({cell, exit - travelled, exit});
-    if (next[axis] >= length) break;
-    travelled = exit;
-    if (next[0] == next[1]) {  // exactly through a corner: step both axes, skip the touched cells
-      cell[0] += step[0];
-      cell[1] += step[1];
-      next[0] += spacing[0];
-      next[1] += spacing[1];
-    } else {
-      cell[axis] += step[axis];
-      next[axis] += spacing[axis];
-    }
-  }
+  ForEachRayCell(from, to, resolution, [&](const RayCell& rc) {
+    out.push_back(rc);
+    return true;
+  });
   return out;
 }
 

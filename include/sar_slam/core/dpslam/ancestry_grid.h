@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,53 @@ struct CellEvidence {
 
 /// A cell of the global lattice: (floor(x / resolution), floor(y / resolution)).
 using LatticeCell = Eigen::Vector2i;
+
+/// The growth rule of the grids' dense lattice boxes: the box [*min, *min + *size) grown to hold
+/// `cell`, with a margin of 64 cells beyond it on each side it grows (an empty box, size 0, becomes
+/// the cell and its margin), so that a box is reallocated every few metres of travel, not every scan.
+void GrowLatticeBox(const LatticeCell& cell, LatticeCell* min, LatticeCell* size);
+
+/// What one scan adds to one particle's map, cell by cell (each cell at most once): distance
+/// travelled and stops, to be added to what the particle's map holds there. Grouped by stripe of
+/// lattice rows, so that a grid can add several particles' increments in parallel, stripe by stripe,
+/// with each cell's entries touched by one thread only.
+class CellIncrements {
+ public:
+  static constexpr int kStripes = 16;
+  struct Item {
+    LatticeCell cell;
+    CellEvidence delta;
+  };
+  /// The stripe of `cell`: rows in bands of 8, the bands dealt round the stripes.
+  static int Stripe(const LatticeCell& cell) { return (cell.y() >> 3) & (kStripes - 1); }
+
+  /// Adds one cell's increment (the caller adds each cell once).
+  void Add(const LatticeCell& cell, const CellEvidence& delta);
+  const std::vector<Item>& stripe(int s) const { return stripes_[static_cast<std::size_t>(s)]; }
+  std::size_t size() const { return size_; }
+  /// The lattice box [min, max] of the cells (meaningless when size() is 0).
+  const LatticeCell& min() const { return min_; }
+  const LatticeCell& max() const { return max_; }
+
+ private:
+  std::vector<Item> stripes_[kStripes];
+  std::size_t size_ = 0;
+  LatticeCell min_ = LatticeCell::Zero(), max_ = LatticeCell::Zero();
+};
+
+/// Throws std::invalid_argument unless every view's leaf is a node of `grid` without children and
+/// no leaf appears twice (the precondition of the grids' Accumulate).
+template <typename Grid>
+void RequireDistinctLeaves(const Grid& grid, const std::vector<typename Grid::View>& views, std::size_t node_slots) {
+  std::vector<char> seen(node_slots, 0);
+  for (const auto& v : views) {
+    const NodeId leaf = v.leaf();
+    if (!grid.IsNode(leaf) || grid.children(leaf) != 0 || seen[leaf]) {
+      throw std::invalid_argument("Accumulate: node " + std::to_string(leaf) + " is not a distinct leaf");
+    }
+    seen[leaf] = 1;
+  }
+}
 
 class AncestryGrid {
  public:
@@ -62,6 +110,7 @@ class AncestryGrid {
   /// single child is merged with that child (the child's entries are the newer ones and win). The
   /// smaller of the two cell lists is moved, so a long unbranched lineage costs one scan's cells per
   /// step, not its whole history. @return the particles' node ids after merging, in the same order.
+  /// Runs on as many threads as the last Accumulate; the result does not depend on their number.
   /// @throws std::invalid_argument when a particle is not a node, is not a leaf or appears twice.
   std::vector<NodeId> Prune(const std::vector<NodeId>& particles);
 
@@ -86,6 +135,13 @@ class AncestryGrid {
 
   /// The entry of the nearest ancestor-or-self of view.leaf() that observed `cell`, or nullptr.
   const CellEvidence* Find(const View& view, const LatticeCell& cell) const;
+
+  /// One scan into several particles' maps: for every k and every cell of increments[k], the leaf
+  /// views[k].leaf() gets Find(views[k], cell) + the increment. The leaves must be distinct leaves
+  /// (no leaf is then another's ancestor, so no particle reads what another writes). Runs on up to
+  /// `threads` threads, stripe by stripe of cells; the result, cell lists included, does not depend
+  /// on the thread count.
+  void Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments, int threads);
 
   /// The lattice box that holds every entry: cells [min, min + size). Empty (size 0) before any write.
   const LatticeCell& bounds_min() const { return min_; }
@@ -121,18 +177,26 @@ class AncestryGrid {
     NodeId parent = kNoNode;
     std::uint32_t children = 0;
     bool in_use = false;
-    std::vector<LatticeCell> cells;  // cells this node has an entry in
+    // The cells this node has an entry in, by stripe (CellIncrements::Stripe): one thread works on
+    // one stripe's cells of every node, so removals and merges run in parallel like Accumulate.
+    std::vector<LatticeCell> cells[CellIncrements::kStripes];
+    std::size_t CellCount() const;
+    void ClearCells();
   };
 
   NodeId NewNode(NodeId parent);
-  void RemoveNode(NodeId node);
+  // Removes the nodes with all their grid entries (stripes in parallel).
+  void RemoveNodes(const std::vector<NodeId>& nodes);
   // Merges the only child of `node` with it; returns the id that survives.
   NodeId MergeWithOnlyChild(NodeId node, NodeId child);
-  // Moves every entry of `from` onto `to`; `newer` says whose entry wins when both have one.
+  // Moves every entry of `from` onto `to` (stripes in parallel); `from_is_newer` says whose entry
+  // wins when both have one.
   void MoveEntries(NodeId from, NodeId to, bool from_is_newer);
   std::vector<Entry>* CellEntries(const LatticeCell& cell);
   const std::vector<Entry>* CellEntries(const LatticeCell& cell) const;
   std::vector<Entry>& GrowTo(const LatticeCell& cell);
+  // Sets node's entry in one cell's list; true when it was new (the caller lists the cell).
+  static bool SetEntry(std::vector<Entry>& entries, NodeId node, const CellEvidence& evidence);
 
   double resolution_;
   std::vector<Node> nodes_;
@@ -142,6 +206,7 @@ class AncestryGrid {
   LatticeCell min_ = LatticeCell::Zero();
   LatticeCell size_ = LatticeCell::Zero();
   std::vector<std::vector<Entry>> cells_;
+  int threads_ = 1;  // for Prune's stripes: the last Accumulate's thread count
 };
 
 }  // namespace sar_slam::core

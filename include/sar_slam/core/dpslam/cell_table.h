@@ -1,9 +1,12 @@
-// A small hash table from lattice cells to values, for the per-particle, per-scan scratch work of
-// the DP-SLAM filter (the cells one matching looks at, the cells one scan insertion touches): a few
-// thousand cells each time, where std::unordered_map's node allocations cost more than the lookups
-// they save. Open addressing with linear probing, load kept below one half.
+// Scratch tables from lattice cells to values, for the per-particle, per-scan work of the DP-SLAM
+// filter (the cells one matching looks at, the cells one scan insertion touches):
+//  - CellTable: a small hash table for cells anywhere, where std::unordered_map's node allocations
+//    cost more than the lookups they save. Open addressing with linear probing, load below one half.
+//  - CellWindow: a dense table over a lattice box, kept from scan to scan and forgotten in O(1) by a
+//    generation stamp per cell: the same work with no hashing, no allocation and no clearing.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +29,12 @@ class CellTable {
     slots_[i] = Slot{key, std::move(value), true};
     ++used_;
     return slots_[i].value;
+  }
+
+  /// The value of cell (x, y), or nullptr when it has none.
+  const Value* Find(int x, int y) const {
+    const std::size_t i = Probe(Key(x, y));
+    return slots_[i].used ? &slots_[i].value : nullptr;
   }
 
   /// Calls f(x, y, value) for every stored cell, in an order fixed by the keys alone.
@@ -76,6 +85,57 @@ class CellTable {
 
   std::vector<Slot> slots_;
   std::size_t used_ = 0;
+};
+
+template <typename Value>
+class CellWindow {
+ public:
+  /// Forgets every value and covers the cells [min_x, min_x + width) x [min_y, min_y + height).
+  void Reset(int min_x, int min_y, int width, int height) {
+    min_x_ = min_x;
+    min_y_ = min_y;
+    width_ = std::max(width, 0);
+    height_ = std::max(height, 0);
+    const std::size_t needed = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+    if (++generation_ == 0 || needed > stamps_.size()) {  // a wrapped stamp could match an old one
+      stamps_.assign(std::max(needed, stamps_.size()), 0);
+      values_.resize(stamps_.size());
+      generation_ = 1;
+    }
+  }
+
+  bool Contains(int x, int y) const {
+    return x >= min_x_ && y >= min_y_ && x - min_x_ < width_ && y - min_y_ < height_;
+  }
+
+  /// The value of cell (x, y) set since the last Reset, or nullptr (also outside the box).
+  const Value* Find(int x, int y) const {
+    if (!Contains(x, y)) return nullptr;
+    const std::size_t i = Index(x, y);
+    return stamps_[i] == generation_ ? &values_[i] : nullptr;
+  }
+
+  /// The value of cell (x, y), which must lie in the box; computes it with `compute()` on the first
+  /// request since the last Reset.
+  template <typename Compute>
+  Value& GetOrCompute(int x, int y, const Compute& compute) {
+    const std::size_t i = Index(x, y);
+    if (stamps_[i] != generation_) {
+      values_[i] = compute();  // may itself use the window: values_ does not move
+      stamps_[i] = generation_;
+    }
+    return values_[i];
+  }
+
+ private:
+  std::size_t Index(int x, int y) const {
+    return static_cast<std::size_t>(y - min_y_) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x - min_x_);
+  }
+
+  int min_x_ = 0, min_y_ = 0, width_ = 0, height_ = 0;
+  std::uint32_t generation_ = 0;
+  std::vector<std::uint32_t> stamps_;
+  std::vector<Value> values_;
 };
 
 }  // namespace sar_slam::core

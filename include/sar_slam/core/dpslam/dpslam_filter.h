@@ -26,6 +26,7 @@
 #include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
 #include "sar_slam/core/dpslam/penetration_model.h"
+#include "sar_slam/core/dpslam/scan_evidence.h"
 #include "sar_slam/core/geometry/stamped_pose2d.h"
 #include "sar_slam/core/grid/map_data.h"
 #include "sar_slam/core/odometry/diff_drive.h"
@@ -135,13 +136,22 @@ class BasicDpSlamFilter {
     std::shared_ptr<const PoseLink> trajectory;
   };
 
+  // Scratch tables of one thread's particle steps, kept from scan to scan (cell_table.h).
+  struct Scratch {
+    CellWindow<float> ratios, fields;
+    CellWindow<CellEvidence> sums;
+    std::vector<LatticeCell> touched;
+  };
+
   // What one particle's scan matching reads of its map this step, cached: the hill climbing
   // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
   // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
   // field at a cell centre (the best Gaussian of the obstacle cells around it, from nine ratios).
+  // Dense windows over the box around the scan's ends hold them; cells outside go to a hash table.
   class MatchCache {
    public:
-    MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view);
+    MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view, Scratch& scratch,
+               const LatticeCell& min, const LatticeCell& max);
     /// The endpoint field at `p`: bilinear between the four cell centres around it.
     double Field(const Eigen::Vector2d& p);
 
@@ -151,22 +161,25 @@ class BasicDpSlamFilter {
 
     const BasicDpSlamFilter& filter_;
     const typename Grid::View& view_;
-    CellTable<float> ratios_, fields_;
-    float neighbour_weight_[3];  // the field of an obstacle 0, 1 and sqrt(2) cells away
+    CellWindow<float>& ratio_window_;
+    CellWindow<float>& field_window_;
+    CellTable<float> ratios_, fields_;  // outside the windows
+    float neighbour_weight_[3];         // the field of an obstacle 0, 1 and sqrt(2) cells away
   };
 
-  double EndpointScore(MatchCache& cache, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
-  Pose2D Match(MatchCache& cache, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const;
+  // The matcher's beam ends in the laser frame: every matcher.beam_stride-th usable hit.
+  std::vector<Eigen::Vector2d> MatchPoints(const LaserScan& scan) const;
+  double EndpointScore(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
+                       const Pose2D& mount) const;
+  Pose2D Match(const typename Grid::View& view, const Pose2D& start, const std::vector<Eigen::Vector2d>& points,
+               const Pose2D& mount) const;
   double Weight(const typename Grid::View& view, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
-  // A scan's insertion into one particle's map, in two halves so that the expensive one runs in
-  // parallel: ScanEvidence traces the beams and computes every touched cell's new evidence from the
-  // particle's view (reading the grid only); Apply writes them into the particle's leaf. Particles
-  // write only their own leaves and read only their ancestors, so the halves of all particles may be
-  // split this way. Each cell is looked up once per scan however many beams cross it.
-  CellTable<CellEvidence> ScanEvidence(const typename Grid::View& view, const Pose2D& base, const LaserScan& scan,
-                                       const Pose2D& mount) const;
-  void Apply(NodeId node, const CellTable<CellEvidence>& evidence);
-  double CellStopRatio(const CellEvidence* e) const;
+  // What the scan adds to a particle's map at `base` (traced without the map, so it runs in
+  // parallel); the grid's Accumulate adds it to each particle's view.
+  CellIncrements ScanIncrements(const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
+  ScanUse Use() const { return {options_.max_usable_range, options_.no_return_clear_distance}; }
+  int Threads() const;
+  Scratch& ThreadScratch() const;
   std::size_t Best() const;
 
   DpSlamOptions options_;
@@ -176,6 +189,7 @@ class BasicDpSlamFilter {
   LocalScanMatcher local_matcher_;
   Pose2D local_pose_;  // the local matcher's pose of the last scan, in its own frame
   Grid grid_;
+  mutable std::vector<Scratch> scratch_;  // one per thread
   std::vector<Particle> particles_;
   bool initialized_ = false;
   Pose2D last_odom_;

@@ -5,6 +5,7 @@
 
 #include "sar_slam/core/dpslam/dpslam_filter.h"
 #include "sar_slam/core/dpslam/resampling.h"
+#include "sar_slam/core/dpslam/scan_evidence.h"
 
 #include <omp.h>
 
@@ -13,15 +14,6 @@
 #include <stdexcept>
 
 namespace sar_slam::core {
-
-namespace dpslam_detail {
-
-// A cell whose beams stop in it at least this often (stops per crossing) counts as an obstacle for
-// the endpoint score and the exported map; below kFreeRatio, after enough crossings, it is free.
-constexpr double kObstacleRatio = 0.25;
-constexpr double kFreeRatio = 0.05;
-
-}  // namespace dpslam_detail
 
 namespace dpslam_detail {
 
@@ -40,18 +32,21 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
       observation_(options.observation),
       rng_(seed),
       local_matcher_(options.local_matcher),
-      grid_(options.resolution) {}
+      grid_(options.resolution),
+      scratch_(static_cast<std::size_t>(Threads())) {}
 
 template <typename Grid>
-double BasicDpSlamFilter<Grid>::CellStopRatio(const CellEvidence* e) const {
-  if (e == nullptr) return -1.0;
-  const double crossings = e->distance / options_.resolution + e->stops;
-  return crossings > 0.0 ? e->stops / crossings : -1.0;
-}
-
-template <typename Grid>
-BasicDpSlamFilter<Grid>::MatchCache::MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view)
-    : filter_(filter), view_(view) {
+BasicDpSlamFilter<Grid>::MatchCache::MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view,
+                                                Scratch& scratch, const LatticeCell& min, const LatticeCell& max)
+    : filter_(filter),
+      view_(view),
+      ratio_window_(scratch.ratios),
+      field_window_(scratch.fields),
+      ratios_(64),
+      fields_(64) {
+  // The ratios of the fields' neighbours too.
+  ratio_window_.Reset(min.x() - 1, min.y() - 1, max.x() - min.x() + 3, max.y() - min.y() + 3);
+  field_window_.Reset(min.x(), min.y(), max.x() - min.x() + 1, max.y() - min.y() + 1);
   const double res = filter.options_.resolution;
   const double sigma = filter.options_.matcher.endpoint_sigma;
   for (int d = 0; d < 3; ++d) neighbour_weight_[d] = static_cast<float>(std::exp(-d * res * res / (2.0 * sigma * sigma)));
@@ -59,24 +54,26 @@ BasicDpSlamFilter<Grid>::MatchCache::MatchCache(const BasicDpSlamFilter& filter,
 
 template <typename Grid>
 float BasicDpSlamFilter<Grid>::MatchCache::Ratio(int x, int y) {
-  return ratios_.GetOrCompute(x, y, [&] {
-    return static_cast<float>(filter_.CellStopRatio(filter_.grid_.Find(view_, LatticeCell(x, y))));
-  });
+  const auto compute = [&] {
+    return static_cast<float>(StopRatio(filter_.grid_.Find(view_, LatticeCell(x, y)), filter_.options_.resolution));
+  };
+  return ratio_window_.Contains(x, y) ? ratio_window_.GetOrCompute(x, y, compute) : ratios_.GetOrCompute(x, y, compute);
 }
 
 template <typename Grid>
 float BasicDpSlamFilter<Grid>::MatchCache::CentreField(int x, int y) {
-  return fields_.GetOrCompute(x, y, [&] {
+  const auto compute = [&] {
     float best = 0.0f;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
-        if (Ratio(x + dx, y + dy) >= dpslam_detail::kObstacleRatio) {
+        if (Ratio(x + dx, y + dy) >= kObstacleRatio) {
           best = std::max(best, neighbour_weight_[dx * dx + dy * dy]);
         }
       }
     }
     return best;
-  });
+  };
+  return field_window_.Contains(x, y) ? field_window_.GetOrCompute(x, y, compute) : fields_.GetOrCompute(x, y, compute);
 }
 
 template <typename Grid>
@@ -90,24 +87,48 @@ double BasicDpSlamFilter<Grid>::MatchCache::Field(const Eigen::Vector2d& p) {
 }
 
 template <typename Grid>
-double BasicDpSlamFilter<Grid>::EndpointScore(MatchCache& cache, const Pose2D& base, const LaserScan& scan,
-                                              const Pose2D& mount) const {
-  const Pose2D sensor = base * mount;
-  const double usable = options_.max_usable_range > 0.0 ? options_.max_usable_range : scan.range_max;
-  double score = 0.0;
+std::vector<Eigen::Vector2d> BasicDpSlamFilter<Grid>::MatchPoints(const LaserScan& scan) const {
+  const double usable = Use().Usable(scan);
+  std::vector<Eigen::Vector2d> points;
   for (std::size_t i = 0; i < scan.ranges.size(); i += static_cast<std::size_t>(options_.matcher.beam_stride)) {
     const float r = scan.ranges[i];
     if (ClassifyRange(r, scan.range_min, scan.range_max) != BeamKind::kHit || r > usable) continue;
-    const double angle = sensor.theta + scan.BeamAngle(i);
-    score += cache.Field(Eigen::Vector2d(sensor.x + r * std::cos(angle), sensor.y + r * std::sin(angle)));
+    const double angle = scan.BeamAngle(i);
+    points.emplace_back(r * std::cos(angle), r * std::sin(angle));
+  }
+  return points;
+}
+
+template <typename Grid>
+double BasicDpSlamFilter<Grid>::EndpointScore(MatchCache& cache, const Pose2D& base,
+                                              const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
+  const Pose2D sensor = base * mount;
+  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
+  double score = 0.0;
+  for (const Eigen::Vector2d& p : points) {
+    score += cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y()));
   }
   return score;
 }
 
 template <typename Grid>
-Pose2D BasicDpSlamFilter<Grid>::Match(MatchCache& cache, const Pose2D& start, const LaserScan& scan, const Pose2D& mount) const {
+Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pose2D& start,
+                                      const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
+  // The windows cover the scan's ends at the start pose, and a metre around them for the climb.
+  const Pose2D sensor = start * mount;
+  const double res = options_.resolution;
+  Eigen::Vector2d lo = sensor.translation(), hi = lo;
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d w = sensor * p;
+    lo = lo.cwiseMin(w);
+    hi = hi.cwiseMax(w);
+  }
+  const Eigen::Vector2d margin(1.0, 1.0);
+  const LatticeCell min = ((lo - margin) / res).array().floor().template cast<int>();
+  const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
+  MatchCache cache(*this, view, ThreadScratch(), min, max);
   Pose2D pose = start;
-  double score = EndpointScore(cache, pose, scan, mount);
+  double score = EndpointScore(cache, pose, points, mount);
   double linear = options_.matcher.linear_step, angular = options_.matcher.angular_step;
   int refinements = 0, iterations = 0;
   while (refinements <= options_.matcher.refinements && iterations < options_.matcher.max_iterations) {
@@ -116,7 +137,7 @@ Pose2D BasicDpSlamFilter<Grid>::Match(MatchCache& cache, const Pose2D& start, co
     double best_score = score;
     for (const Pose2D& m : moves) {
       const Pose2D candidate(pose.x + m.x, pose.y + m.y, NormalizeAngle(pose.theta + m.theta));
-      const double s = EndpointScore(cache, candidate, scan, mount);
+      const double s = EndpointScore(cache, candidate, points, mount);
       if (s > best_score) {
         best_score = s;
         best_pose = candidate;
@@ -136,61 +157,54 @@ Pose2D BasicDpSlamFilter<Grid>::Match(MatchCache& cache, const Pose2D& start, co
 }
 
 template <typename Grid>
-double BasicDpSlamFilter<Grid>::Weight(const typename Grid::View& view, const Pose2D& base, const LaserScan& scan,
-                            const Pose2D& mount) const {
-  const Pose2D sensor = base * mount;
-  const double usable = options_.max_usable_range > 0.0 ? options_.max_usable_range : scan.range_max;
-  const auto lookup = [&](const LatticeCell& c) { return grid_.Find(view, c); };
-  double log_likelihood = 0.0;
-  for (std::size_t i = 0; i < scan.ranges.size(); i += static_cast<std::size_t>(options_.weight_beam_stride)) {
-    const float r = scan.ranges[i];
-    if (ClassifyRange(r, scan.range_min, scan.range_max) != BeamKind::kHit || r > usable) continue;
-    const double angle = sensor.theta + scan.BeamAngle(i);
-    log_likelihood += observation_.BeamLogLikelihood(lookup, sensor.translation(),
-                                                     Eigen::Vector2d(std::cos(angle), std::sin(angle)), r, usable,
-                                                     options_.resolution);
-  }
-  return log_likelihood;
+int BasicDpSlamFilter<Grid>::Threads() const {
+  return options_.threads > 0 ? options_.threads : omp_get_num_procs();
 }
 
 template <typename Grid>
-CellTable<CellEvidence> BasicDpSlamFilter<Grid>::ScanEvidence(const typename Grid::View& view, const Pose2D& base,
-                                                              const LaserScan& scan, const Pose2D& mount) const {
-  CellTable<CellEvidence> touched(16384);
-  // The model reads a cell's evidence and writes it back: the first read takes the particle's view,
-  // later ones (another beam of the same scan) what this scan has made of it so far.
-  const auto lookup = [&](const LatticeCell& c) -> const CellEvidence* {
-    return &touched.GetOrCompute(c.x(), c.y(), [&] {
-      const CellEvidence* e = grid_.Find(view, c);
-      return e != nullptr ? *e : CellEvidence{};
-    });
+typename BasicDpSlamFilter<Grid>::Scratch& BasicDpSlamFilter<Grid>::ThreadScratch() const {
+  return scratch_[static_cast<std::size_t>(omp_get_thread_num()) % scratch_.size()];
+}
+
+template <typename Grid>
+double BasicDpSlamFilter<Grid>::Weight(const typename Grid::View& view, const Pose2D& base, const LaserScan& scan,
+                                       const Pose2D& mount) const {
+  const auto lookup = [&](const LatticeCell& c) { return grid_.Find(view, c); };
+  return ScanLogLikelihood(observation_, lookup, base, scan, mount, Use(), options_.weight_beam_stride,
+                           options_.resolution);
+}
+
+template <typename Grid>
+CellIncrements BasicDpSlamFilter<Grid>::ScanIncrements(const Pose2D& base, const LaserScan& scan,
+                                                       const Pose2D& mount) const {
+  // What the scan adds does not depend on the map: trace it into per-cell sums (a cell many beams
+  // cross is listed once), which the grid then adds to each particle's view. The sums live in a
+  // window around the laser as far as the beams reach (at most 512 cells each way; farther cells,
+  // from a long usable range, go to a hash table).
+  const Pose2D sensor = base * mount;
+  const ScanUse use = Use();
+  const double reach = std::max(std::min(static_cast<double>(scan.range_max), use.Usable(scan)), use.no_return_clear_distance);
+  const LatticeCell centre = grid_.WorldToCell(sensor.translation());
+  const int half = std::min(static_cast<int>(std::ceil(reach / options_.resolution)) + 2, 512);
+  Scratch& scratch = ThreadScratch();
+  scratch.sums.Reset(centre.x() - half, centre.y() - half, 2 * half + 1, 2 * half + 1);
+  scratch.touched.clear();
+  CellTable<CellEvidence> far_sums(16);
+  const auto lookup = [&](const LatticeCell& c) {
+    return scratch.sums.Contains(c.x(), c.y()) ? scratch.sums.Find(c.x(), c.y()) : far_sums.Find(c.x(), c.y());
   };
   const auto write = [&](const LatticeCell& c, const CellEvidence& e) {
-    touched.GetOrCompute(c.x(), c.y(), [] { return CellEvidence{}; }) = e;
+    const auto fresh = [&] {
+      scratch.touched.push_back(c);
+      return CellEvidence{};
+    };
+    (scratch.sums.Contains(c.x(), c.y()) ? scratch.sums.GetOrCompute(c.x(), c.y(), fresh)
+                                         : far_sums.GetOrCompute(c.x(), c.y(), fresh)) = e;
   };
-  const Pose2D sensor = base * mount;
-  const double usable = options_.max_usable_range > 0.0 ? options_.max_usable_range : scan.range_max;
-  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const float r = scan.ranges[i];
-    const BeamKind kind = ClassifyRange(r, scan.range_min, scan.range_max);
-    const double angle = sensor.theta + scan.BeamAngle(i);
-    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
-    if (kind == BeamKind::kHit && r <= usable) {
-      observation_.InsertHit(lookup, write, sensor.translation(), sensor.translation() + r * dir, options_.resolution);
-    } else if (kind == BeamKind::kHit || kind == BeamKind::kNoReturn) {
-      const double clear = std::min(kind == BeamKind::kHit ? usable : options_.no_return_clear_distance, usable);
-      if (clear > 0.0) {
-        observation_.InsertPass(lookup, write, sensor.translation(), sensor.translation() + clear * dir,
-                                options_.resolution);
-      }
-    }
-  }
-  return touched;
-}
-
-template <typename Grid>
-void BasicDpSlamFilter<Grid>::Apply(NodeId node, const CellTable<CellEvidence>& evidence) {
-  evidence.ForEach([&](int x, int y, const CellEvidence& e) { grid_.Write(node, LatticeCell(x, y), e); });
+  InsertScanEvidence(observation_, lookup, write, base, scan, mount, use, options_.resolution);
+  CellIncrements out;
+  for (const LatticeCell& c : scratch.touched) out.Add(c, *lookup(c));
+  return out;
 }
 
 template <typename Grid>
@@ -198,7 +212,7 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   if (!initialized_) {
     // The first scan is the same for every particle: the root observes it, the particles branch off.
     const NodeId root = grid_.AddRoot();
-    Apply(root, ScanEvidence(grid_.MakeView(root), odom_pose, scan, mount));
+    grid_.Accumulate({grid_.MakeView(root)}, {ScanIncrements(odom_pose, scan, mount)}, Threads());
     auto link = std::make_shared<const PoseLink>(PoseLink{{scan.stamp, odom_pose}, nullptr});
     std::vector<NodeId> nodes;
     for (int i = 0; i < options_.particles; ++i) {
@@ -223,15 +237,13 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   for (Particle& p : particles_) p.pose = motion_.Sample(p.pose, local_previous, local_pose_, rng_);
   // 3. Proposal and weight, each particle against its own view of the map (read only here).
   const int count = static_cast<int>(particles_.size());
-  const int threads = options_.threads > 0 ? options_.threads : omp_get_num_procs();
+  const int threads = Threads();
+  const std::vector<Eigen::Vector2d> points = MatchPoints(scan);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < count; ++i) {
     Particle& p = particles_[static_cast<std::size_t>(i)];
     const typename Grid::View view = grid_.MakeView(p.node);
-    if (options_.matcher.enabled) {
-      MatchCache cache(*this, view);
-      p.pose = Match(cache, p.pose, scan, mount);
-    }
+    if (options_.matcher.enabled) p.pose = Match(view, p.pose, points, mount);
     p.log_weight += Weight(view, p.pose, scan, mount) / options_.weight_gain;
   }
   for (Particle& p : particles_) {
@@ -255,19 +267,21 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     const double max = *std::max_element(log_weights.begin(), log_weights.end());
     for (Particle& p : particles_) p.log_weight -= max;
   }
-  // 5. Each particle's map takes the scan (computed in parallel, written in order); the tree is
-  //    pruned to the particles' ancestries.
-  std::vector<CellTable<CellEvidence>> evidence(particles_.size());
+  // 5. Each particle's map takes the scan: the increments are traced in parallel, then added to the
+  //    particles' leaves (in parallel by stripes of cells); the tree is pruned to their ancestries.
+  std::vector<CellIncrements> increments(particles_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < count; ++i) {
     const Particle& p = particles_[static_cast<std::size_t>(i)];
-    evidence[static_cast<std::size_t>(i)] = ScanEvidence(grid_.MakeView(p.node), p.pose, scan, mount);
+    increments[static_cast<std::size_t>(i)] = ScanIncrements(p.pose, scan, mount);
   }
+  std::vector<typename Grid::View> views;
   std::vector<NodeId> nodes;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    Apply(particles_[i].node, evidence[i]);
-    nodes.push_back(particles_[i].node);
+  for (const Particle& p : particles_) {
+    views.push_back(grid_.MakeView(p.node));
+    nodes.push_back(p.node);
   }
+  grid_.Accumulate(views, increments, threads);
   nodes = grid_.Prune(nodes);
   for (std::size_t i = 0; i < particles_.size(); ++i) particles_[i].node = nodes[i];
   last_odom_ = odom_pose;
@@ -296,30 +310,14 @@ Trajectory2D BasicDpSlamFilter<Grid>::BestTrajectory() const {
 
 template <typename Grid>
 MapData BasicDpSlamFilter<Grid>::BestMap() const {
-  MapData map;
-  map.resolution = options_.resolution;
-  if (particles_.empty()) return map;
-  const typename Grid::View view = grid_.MakeView(particles_[Best()].node);
-  const LatticeCell lo = grid_.bounds_min(), size = grid_.bounds_size();
-  map.origin = Eigen::Vector3d(lo.x() * options_.resolution, lo.y() * options_.resolution, 0.0);
-  map.width = size.x();
-  map.height = size.y();
-  map.cells.assign(static_cast<std::size_t>(map.width) * map.height, kMapUnknown);
-  for (int row = 0; row < map.height; ++row) {
-    for (int col = 0; col < map.width; ++col) {
-      const CellEvidence* e = grid_.Find(view, LatticeCell(lo.x() + col, lo.y() + row));
-      const double ratio = CellStopRatio(e);
-      if (ratio < 0.0) continue;
-      if (ratio >= dpslam_detail::kObstacleRatio) {
-        map.at(col, row) = kMapOccupied;
-      } else if (ratio <= dpslam_detail::kFreeRatio && e->distance >= 2.0 * options_.resolution) {
-        map.at(col, row) = kMapFree;
-      } else {
-        map.at(col, row) = static_cast<std::int8_t>(std::lround(20.0 + 180.0 * ratio));
-      }
-    }
+  if (particles_.empty()) {
+    MapData map;
+    map.resolution = options_.resolution;
+    return map;
   }
-  return map;
+  const typename Grid::View view = grid_.MakeView(particles_[Best()].node);
+  return EvidenceToMap([&](const LatticeCell& c) { return grid_.Find(view, c); }, grid_.bounds_min(),
+                       grid_.bounds_size(), options_.resolution);
 }
 
 template <typename Grid>

@@ -67,6 +67,10 @@ class MapCopyGrid {
   /// is valid until the next Write to that node.
   const CellEvidence* Find(const View& view, const LatticeCell& cell) const;
 
+  /// AncestryGrid::Accumulate's contract: each particle's map gets Find + increment in every cell of
+  /// its increments (here: one particle per thread, each writing its own map).
+  void Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments, int threads);
+
   /// The lattice box that holds every entry written so far: cells [min, min + size), grown by the
   /// same rule as AncestryGrid's, so both stores report the same box for the same writes.
   const LatticeCell& bounds_min() const { return min_; }
@@ -105,6 +109,8 @@ class MapCopyGrid {
 
   NodeId NewNode(NodeId parent);
   void RemoveNode(NodeId node);
+  // Sets one cell of a map, growing the map to hold it; true when the cell was not observed before.
+  static bool SetCell(Map& map, const LatticeCell& cell, const CellEvidence& evidence);
 
   double resolution_;
   std::vector<Node> nodes_;

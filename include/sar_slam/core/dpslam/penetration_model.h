@@ -11,7 +11,9 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace sar_slam::core {
@@ -24,10 +26,14 @@ struct RayCell {
   double exit_distance = 0.0;
 };
 
-/// The cells of the global lattice (cell size `resolution`) that the segment from `from` to `to`
-/// crosses, in order, with exact crossing lengths (Amanatides & Woo, "A Fast Voxel Traversal
-/// Algorithm", Eurographics 1987). The lengths sum to |to - from|. Cells the segment only touches at
-/// a corner are not listed.
+/// Calls `visit(const RayCell&)` for each cell of the global lattice (cell size `resolution`) that the
+/// segment from `from` to `to` crosses, in order, with exact crossing lengths (Amanatides & Woo, "A
+/// Fast Voxel Traversal Algorithm", Eurographics 1987); `visit` returns false to stop early. The
+/// lengths sum to |to - from|. Cells the segment only touches at a corner are not visited.
+template <typename Visit>
+void ForEachRayCell(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution, const Visit& visit);
+
+/// The cells ForEachRayCell visits, as a list.
 std::vector<RayCell> TraverseRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution);
 
 struct PenetrationModelOptions {
@@ -91,6 +97,51 @@ class PenetrationModel {
 
 // ---- templates --------------------------------------------------------------------------------
 
+template <typename Visit>
+void ForEachRayCell(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution, const Visit& visit) {
+  const Eigen::Vector2d delta = to - from;
+  const double length = delta.norm();
+  if (length == 0.0) return;
+  LatticeCell cell(static_cast<int>(std::floor(from.x() / resolution)), static_cast<int>(std::floor(from.y() / resolution)));
+  const Eigen::Vector2d dir = delta / length;
+  // Per axis: the step direction, the distance along the ray to the next cell border, and the
+  // distance between borders.
+  int step[2];
+  double next[2], spacing[2];
+  for (int a = 0; a < 2; ++a) {
+    if (dir[a] > 0.0) {
+      step[a] = 1;
+      next[a] = ((cell[a] + 1) * resolution - from[a]) / dir[a];
+      spacing[a] = resolution / dir[a];
+    } else if (dir[a] < 0.0) {
+      step[a] = -1;
+      next[a] = (cell[a] * resolution - from[a]) / dir[a];
+      spacing[a] = -resolution / dir[a];
+    } else {
+      step[a] = 0;
+      next[a] = std::numeric_limits<double>::infinity();
+      spacing[a] = std::numeric_limits<double>::infinity();
+    }
+  }
+  double travelled = 0.0;
+  while (true) {
+    const int axis = next[0] < next[1] ? 0 : 1;
+    const double exit = std::min(next[axis], length);
+    if (exit > travelled && !visit(RayCell{cell, exit - travelled, exit})) return;
+    if (next[axis] >= length) return;
+    travelled = exit;
+    if (next[0] == next[1]) {  // exactly through a corner: step both axes, skip the touched cells
+      cell[0] += step[0];
+      cell[1] += step[1];
+      next[0] += spacing[0];
+      next[1] += spacing[1];
+    } else {
+      cell[axis] += step[axis];
+      next[axis] += spacing[axis];
+    }
+  }
+}
+
 template <typename Lookup>
 double PenetrationModel::BeamLogLikelihood(const Lookup& lookup, const Eigen::Vector2d& origin,
                                            const Eigen::Vector2d& direction, double range, double range_max,
@@ -101,18 +152,18 @@ double PenetrationModel::BeamLogLikelihood(const Lookup& lookup, const Eigen::Ve
   double log_survival = 0.0;  // log of the probability that the beam got this far
   double density = 0.0;       // Σ P(stop in j) N(z; r_j, σ²)
   const double norm = 1.0 / (std::sqrt(2.0 * M_PI) * sigma);
-  for (const RayCell& rc : TraverseRay(origin, origin + reach * direction, resolution)) {
-    const double entry = rc.exit_distance - rc.length;
-    const double stop = StopProbability(lookup(rc.cell), rc.length);
+  ForEachRayCell(origin, origin + reach * direction, resolution, [&](const RayCell& rc) {
+    // log P(pass the cell) = -x / ρ exactly; the stop probability is needed only near the reading.
+    const double optical_depth = rc.length / MeanFreePath(lookup(rc.cell));
     if (rc.exit_distance >= range - window) {
       // The beam stops somewhere in this cell; take the middle of the crossing as its range.
-      const double r = entry + 0.5 * rc.length;
+      const double r = rc.exit_distance - 0.5 * rc.length;
       const double z = (range - r) / sigma;
-      density += std::exp(log_survival) * stop * norm * std::exp(-0.5 * z * z);
+      density += std::exp(log_survival - 0.5 * z * z) * -std::expm1(-optical_depth) * norm;
     }
-    log_survival += std::log1p(-std::min(stop, 1.0 - 1e-12));
-    if (log_survival < -50.0) break;  // nothing gets through any more
-  }
+    log_survival -= optical_depth;
+    return log_survival >= -50.0;  // below, nothing gets through any more
+  });
   const double uniform = 1.0 / range_max;
   return std::log((1.0 - options_.unexplained_fraction) * density + options_.unexplained_fraction * uniform);
 }
@@ -120,25 +171,34 @@ double PenetrationModel::BeamLogLikelihood(const Lookup& lookup, const Eigen::Ve
 template <typename Lookup, typename Write>
 void PenetrationModel::InsertHit(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
                                  const Eigen::Vector2d& end, double resolution) const {
-  const std::vector<RayCell> cells = TraverseRay(origin, end, resolution);
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const CellEvidence* now = lookup(cells[i].cell);
+  bool any = false;
+  LatticeCell last;
+  ForEachRayCell(origin, end, resolution, [&](const RayCell& rc) {
+    const CellEvidence* now = lookup(rc.cell);
     CellEvidence next = now != nullptr ? *now : CellEvidence{};
-    next.distance += static_cast<float>(cells[i].length);
-    if (i + 1 == cells.size()) next.stops += 1.0f;
-    write(cells[i].cell, next);
-  }
+    next.distance += static_cast<float>(rc.length);
+    write(rc.cell, next);
+    last = rc.cell;
+    any = true;
+    return true;
+  });
+  if (!any) return;
+  // The beam stopped in the cell of the reading.
+  CellEvidence stopped = *lookup(last);
+  stopped.stops += 1.0f;
+  write(last, stopped);
 }
 
 template <typename Lookup, typename Write>
 void PenetrationModel::InsertPass(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
                                   const Eigen::Vector2d& end, double resolution) const {
-  for (const RayCell& rc : TraverseRay(origin, end, resolution)) {
+  ForEachRayCell(origin, end, resolution, [&](const RayCell& rc) {
     const CellEvidence* now = lookup(rc.cell);
     CellEvidence next = now != nullptr ? *now : CellEvidence{};
     next.distance += static_cast<float>(rc.length);
     write(rc.cell, next);
-  }
+    return true;
+  });
 }
 
 }  // namespace sar_slam::core

@@ -1,8 +1,7 @@
 // One laser scan against a DP-SLAM evidence map (penetration_model.h), through any cell lookup:
 // the scan's penetration log-likelihood, its insertion, and the export of evidence as a MapData.
-// The hierarchical filter (hierarchical_dpslam.h) weights and fills its high-level maps with these.
-// BasicDpSlamFilter's private Weight, Insert and BestMap (dpslam_filter_impl.h) do the same with the
-// same rules and thresholds; they can call these once the flat filter is free to change.
+// The flat filter (dpslam_filter.h) and the hierarchical one (hierarchical_dpslam.h) weight their
+// particles, fill their maps and export them with these, so both read evidence by the same rules.
 //
 // `lookup(cell)` returns a `const CellEvidence*` (nullptr: never observed), `write(cell, evidence)`
 // stores a cell's new evidence: an AncestryGrid view and node, or a temporary overlay over one.
@@ -68,13 +67,19 @@ void InsertScanEvidence(const PenetrationModel& model, const Lookup& lookup, con
   }
 }
 
-namespace evidence_detail {
-// The thresholds of BasicDpSlamFilter's endpoint score and map export (dpslam_filter_impl.h): a cell
-// whose beams stop in it at least this often (stops per crossing) is an obstacle; at most
-// kFreeRatio, after two cells' worth of distance, it is free.
+/// A cell whose beams stop in it at least this often (stops per crossing) is an obstacle, for the
+/// matchers' endpoint scores and the exported maps; at most kFreeRatio, after two cells' worth of
+/// distance, it is free.
 constexpr double kObstacleRatio = 0.25;
 constexpr double kFreeRatio = 0.05;
-}  // namespace evidence_detail
+
+/// Stops per crossing of a cell (crossings = distance / resolution + stops), or -1 for a cell no
+/// beam has touched (nullptr or no evidence).
+inline double StopRatio(const CellEvidence* e, double resolution) {
+  if (e == nullptr) return -1.0;
+  const double crossings = e->distance / resolution + e->stops;
+  return crossings > 0.0 ? e->stops / crossings : -1.0;
+}
 
 /// The evidence in the lattice box [lo, lo + size) as a map: occupied at a stop ratio of at least
 /// 0.25, free at most 0.05 (after 2 cells of distance), else the ratio scaled into 20..65;
@@ -90,13 +95,11 @@ MapData EvidenceToMap(const Lookup& lookup, const LatticeCell& lo, const Lattice
   for (int row = 0; row < map.height; ++row) {
     for (int col = 0; col < map.width; ++col) {
       const CellEvidence* e = lookup(LatticeCell(lo.x() + col, lo.y() + row));
-      if (e == nullptr) continue;
-      const double crossings = e->distance / resolution + e->stops;
-      if (crossings <= 0.0) continue;
-      const double ratio = e->stops / crossings;
-      if (ratio >= evidence_detail::kObstacleRatio) {
+      const double ratio = StopRatio(e, resolution);
+      if (ratio < 0.0) continue;
+      if (ratio >= kObstacleRatio) {
         map.at(col, row) = kMapOccupied;
-      } else if (ratio <= evidence_detail::kFreeRatio && e->distance >= 2.0 * resolution) {
+      } else if (ratio <= kFreeRatio && e->distance >= 2.0 * resolution) {
         map.at(col, row) = kMapFree;
       } else {
         map.at(col, row) = static_cast<std::int8_t>(std::lround(20.0 + 180.0 * ratio));
