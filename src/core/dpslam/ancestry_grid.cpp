@@ -38,6 +38,13 @@ void GrowLatticeBox(const LatticeCell& cell, LatticeCell* min, LatticeCell* size
   *size = hi - lo;
 }
 
+CellIncrements::CellIncrements(const std::vector<Item>& items) {
+  std::size_t counts[kStripes] = {};
+  for (const Item& item : items) ++counts[Stripe(item.cell)];
+  for (int s = 0; s < kStripes; ++s) stripes_[s].reserve(counts[s]);
+  for (const Item& item : items) Add(item.cell, item.delta);
+}
+
 void CellIncrements::Add(const LatticeCell& cell, const CellEvidence& delta) {
   if (size_ == 0) {
     min_ = max_ = cell;

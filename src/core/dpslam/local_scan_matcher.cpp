@@ -31,7 +31,8 @@ const OptionSchema<LocalScanMatcherOptions>& LocalScanMatcherOptions::Schema() {
   return schema;
 }
 
-LocalScanMatcher::LocalScanMatcher(const LocalScanMatcherOptions& options) : options_(options) {
+LocalScanMatcher::LocalScanMatcher(const LocalScanMatcherOptions& options, int threads)
+    : options_(options), threads_(std::max(threads, 1)) {
   const Status status = options_.Validate();
   if (!status.ok()) throw std::invalid_argument("invalid local scan matcher options: " + status.message());
   kernel_half_ = static_cast<int>(std::ceil(3.0 * options_.sigma / options_.resolution));
@@ -63,8 +64,10 @@ void LocalScanMatcher::BuildField(const Pose2D& centre, double reach) {
   field_.height = std::max(0, static_cast<int>(std::ceil((hi.y() + margin - field_.origin.y()) / res)));
   field_.values.assign(static_cast<std::size_t>(field_.width) * field_.height, 0.0f);
   // Each point stamps the Gaussian of its exact position (not of its cell's centre) on the cell
-  // centres around it, so the field has no quantisation bias; cells keep the best stamp.
+  // centres around it, so the field has no quantisation bias; cells keep the best stamp. The
+  // Gaussian is separable: one factor per column and one per row.
   const double inv_two_sigma_sq = 1.0 / (2.0 * options_.sigma * options_.sigma);
+  std::vector<double> gx(static_cast<std::size_t>(2 * kernel_half_ + 1)), gy(gx.size());
   for (const auto& scan : window_) {
     for (const Eigen::Vector2d& p : scan) {
       const int cx = static_cast<int>(std::floor((p.x() - field_.origin.x()) / res));
@@ -73,12 +76,17 @@ void LocalScanMatcher::BuildField(const Pose2D& centre, double reach) {
           cy + kernel_half_ >= field_.height) {
         continue;  // outside the reach of any pose the search tries
       }
+      for (int d = -kernel_half_; d <= kernel_half_; ++d) {
+        const double ddx = field_.origin.x() + (cx + d + 0.5) * res - p.x();
+        const double ddy = field_.origin.y() + (cy + d + 0.5) * res - p.y();
+        gx[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddx * ddx * inv_two_sigma_sq);
+        gy[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddy * ddy * inv_two_sigma_sq);
+      }
       for (int dy = -kernel_half_; dy <= kernel_half_; ++dy) {
-        const double ddy = field_.origin.y() + (cy + dy + 0.5) * res - p.y();
         float* row = &field_.values[static_cast<std::size_t>(cy + dy) * field_.width];
+        const double fy = gy[static_cast<std::size_t>(dy + kernel_half_)];
         for (int dx = -kernel_half_; dx <= kernel_half_; ++dx) {
-          const double ddx = field_.origin.x() + (cx + dx + 0.5) * res - p.x();
-          const float v = static_cast<float>(std::exp(-(ddx * ddx + ddy * ddy) * inv_two_sigma_sq));
+          const float v = static_cast<float>(fy * gx[static_cast<std::size_t>(dx + kernel_half_)]);
           row[cx + dx] = std::max(row[cx + dx], v);
         }
       }
@@ -125,18 +133,30 @@ LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& m
     const auto prior = [&](double dx, double dy, double da) {
       return std::exp(-0.5 * ((dx * dx + dy * dy) * inv_l2 + da * da * inv_a2));
     };
-    Pose2D best = predicted;
-    double best_value = -1.0;
+    // Headings in parallel, each with its best candidate; the first best in the sequential order
+    // (heading, y, x) wins, as it would on one thread.
+    std::vector<Pose2D> heading_best(static_cast<std::size_t>(2 * na + 1), predicted);
+    std::vector<double> heading_value(heading_best.size(), -1.0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
     for (int ia = -na; ia <= na; ++ia) {
+      const std::size_t slot = static_cast<std::size_t>(ia + na);
       for (int iy = -nl; iy <= nl; ++iy) {
         for (int ix = -nl; ix <= nl; ++ix) {
           const Pose2D candidate(predicted.x + ix * ls, predicted.y + iy * ls, predicted.theta + ia * as);
           const double value = Score(matched, candidate, false) * prior(ix * ls, iy * ls, ia * as);
-          if (value > best_value) {
-            best_value = value;
-            best = candidate;
+          if (value > heading_value[slot]) {
+            heading_value[slot] = value;
+            heading_best[slot] = candidate;
           }
         }
+      }
+    }
+    Pose2D best = predicted;
+    double best_value = -1.0;
+    for (std::size_t slot = 0; slot < heading_best.size(); ++slot) {
+      if (heading_value[slot] > best_value) {
+        best_value = heading_value[slot];
+        best = heading_best[slot];
       }
     }
     // Hill climbing on the interpolated field from the best grid pose, halving the steps.

@@ -58,6 +58,9 @@ class CellIncrements {
   /// The stripe of `cell`: rows in bands of 8, the bands dealt round the stripes.
   static int Stripe(const LatticeCell& cell) { return (cell.y() >> 3) & (kStripes - 1); }
 
+  CellIncrements() = default;
+  /// The increments of `items` (each cell once), grouped by stripe.
+  explicit CellIncrements(const std::vector<Item>& items);
   /// Adds one cell's increment (the caller adds each cell once).
   void Add(const LatticeCell& cell, const CellEvidence& delta);
   const std::vector<Item>& stripe(int s) const { return stripes_[static_cast<std::size_t>(s)]; }

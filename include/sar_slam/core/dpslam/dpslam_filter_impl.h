@@ -31,7 +31,7 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
       motion_(options.motion),
       observation_(options.observation),
       rng_(seed),
-      local_matcher_(options.local_matcher),
+      local_matcher_(options.local_matcher, Threads()),
       grid_(options.resolution),
       scratch_(static_cast<std::size_t>(Threads())) {}
 
@@ -202,9 +202,10 @@ CellIncrements BasicDpSlamFilter<Grid>::ScanIncrements(const Pose2D& base, const
                                          : far_sums.GetOrCompute(c.x(), c.y(), fresh)) = e;
   };
   InsertScanEvidence(observation_, lookup, write, base, scan, mount, use, options_.resolution);
-  CellIncrements out;
-  for (const LatticeCell& c : scratch.touched) out.Add(c, *lookup(c));
-  return out;
+  std::vector<CellIncrements::Item> items;
+  items.reserve(scratch.touched.size());
+  for (const LatticeCell& c : scratch.touched) items.push_back({c, *lookup(c)});
+  return CellIncrements(items);
 }
 
 template <typename Grid>

@@ -55,8 +55,9 @@ struct LocalMatchResult {
 
 class LocalScanMatcher {
  public:
+  /// The exhaustive search runs on `threads` threads (the result does not depend on their number).
   /// @throws std::invalid_argument when options.Validate() fails.
-  explicit LocalScanMatcher(const LocalScanMatcherOptions& options);
+  explicit LocalScanMatcher(const LocalScanMatcherOptions& options, int threads = 1);
 
   /// Matches `scan` (taken with the laser at `mount` on the base) around `predicted` (the base pose
   /// in the matcher's own frame), then adds the scan to the window at the returned pose.
@@ -87,6 +88,7 @@ class LocalScanMatcher {
   std::deque<std::vector<Eigen::Vector2d>> window_;  // each scan's hit points in the matcher frame
   Field field_;
   int kernel_half_ = 0;  // cells a point's Gaussian reaches on each side (3 sigma)
+  int threads_ = 1;
 };
 
 }  // namespace sar_slam::core
