@@ -77,3 +77,27 @@ dpslam:
     prior_angular_sigma: 0.1
     min_score: 0.3
     min_points: 20
+
+# Sub-maps on /dpslam/submap (sar_slam/Submap, for the IEKF level): the best particle's segment is
+# frozen when the odometry has travelled max_distance m, turned max_rotation rad or the segment
+# holds max_scans scans; the keys of offline_mapper.yaml's submap: section.
+submap:
+  max_distance: 5.0
+  max_rotation: 1.5707963267948966
+  max_scans: 100
+  # The local grid of each sub-map, in its start frame.
+  grid:
+    resolution: 0.05
+    fixed_size: false
+    width_m: 100.0
+    height_m: 100.0
+    origin_x: -50.0
+    origin_y: -50.0
+    log_odds_hit: 0.85
+    log_odds_miss: -0.4
+    log_odds_min: -5.0
+    log_odds_max: 5.0
+    no_return_clear_distance: 4.0
+    max_usable_range: 15.0
+    occupied_threshold: 0.65
+    free_threshold: 0.196

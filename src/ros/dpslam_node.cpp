@@ -4,6 +4,7 @@
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/ros/msg_conversion.h"
 #include "sar_slam/ros/node_constants.h"
+#include "sar_slam/ros/submap_conversion.h"
 
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -47,13 +48,16 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
       tf_listener_(tf_buffer_),
       tf_(tf_buffer_),
       updater_(nh, private_nh),
-      filter_(std::make_unique<core::DpSlamFilter>(options.dpslam, options.seed)) {
+      filter_(std::make_unique<core::DpSlamFilter>(options.dpslam, options.seed)),
+      cutter_(std::make_unique<core::SubmapCutter>(options.submap)) {
   // Latched, as gmapping and map_server do: rviz or a planner that starts later still gets the map.
   map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(kMapTopic, kLatchedQueueSize, true);
   metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>(kMapMetadataTopic, kLatchedQueueSize, true);
   pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(kDpSlamPoseTopic, kPublisherQueueSize);
   particles_pub_ = nh.advertise<geometry_msgs::PoseArray>(kDpSlamParticlesTopic, kPublisherQueueSize);
   entropy_pub_ = private_nh.advertise<std_msgs::Float64>("entropy", kPublisherQueueSize);
+  // Not latched: every sub-map matters to the levels above, so they get a deep queue instead.
+  submap_pub_ = nh.advertise<sar_slam::Submap>(kDpSlamSubmapTopic, kSubmapQueueSize);
   save_map_srv_ = private_nh.advertiseService("save_map", &DpSlamNode::SaveMap, this);
   reset_srv_ = private_nh.advertiseService("reset", &DpSlamNode::Reset, this);
   save_state_srv_ = private_nh.advertiseService("save_state", &DpSlamNode::SaveState, this);
@@ -68,6 +72,7 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
 
   // Started before the subscription, so the first scan finds it waiting.
   worker_ = std::thread([this] { WorkerLoop(); });
+  submap_worker_ = std::thread([this] { SubmapLoop(); });
 
   const auto queue = static_cast<std::uint32_t>(options_.scan_queue_size);
   scan_sub_.subscribe(nh, kScanTopic, queue);
@@ -91,6 +96,12 @@ DpSlamNode::~DpSlamNode() {
   }
   slot_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
+  {
+    std::lock_guard<std::mutex> lock(submap_mutex_);
+    submap_stop_ = true;
+  }
+  submap_cv_.notify_all();
+  if (submap_worker_.joinable()) submap_worker_.join();  // builds and publishes what is queued first
 }
 
 DpSlamNodeStats DpSlamNode::stats() const {
@@ -185,6 +196,7 @@ void DpSlamNode::Process(const core::ScanInput& input) {
   std::lock_guard<std::mutex> filter_lock(filter_mutex_);
   const auto start = std::chrono::steady_clock::now();
   filter_->AddScan(input.scan, input.odom_pose, input.laser_mount);
+  CutSubmap(input);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const double stamp = input.scan.stamp;
@@ -225,6 +237,34 @@ void DpSlamNode::Process(const core::ScanInput& input) {
     last_map_stamp_ = stamp;
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.map_updates;
+  }
+}
+
+void DpSlamNode::CutSubmap(const core::ScanInput& input) {
+  if (!cutter_->Push(input.scan, input.odom_pose, input.laser_mount)) return;
+  core::Trajectory2D best = filter_->BestTrajectory();
+  best.erase(best.begin(), best.begin() + static_cast<std::ptrdiff_t>(cutter_first_scan_));
+  core::FrozenSubmap frozen = cutter_->Freeze(best, filter_->Particles());
+  {
+    std::lock_guard<std::mutex> lock(submap_mutex_);
+    submap_queue_.push_back(std::move(frozen));
+  }
+  submap_cv_.notify_one();
+}
+
+void DpSlamNode::SubmapLoop() {
+  while (true) {
+    core::FrozenSubmap frozen;
+    {
+      std::unique_lock<std::mutex> lock(submap_mutex_);
+      submap_cv_.wait(lock, [this] { return submap_stop_ || !submap_queue_.empty(); });
+      if (submap_queue_.empty()) return;  // stopping, nothing left
+      frozen = std::move(submap_queue_.front());
+      submap_queue_.pop_front();
+    }
+    submap_pub_.publish(ToRosSubmap(core::BuildSubmapGrid(frozen), options_.map_frame));
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.submaps;
   }
 }
 
@@ -283,6 +323,8 @@ bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigge
   }
   if (discarded) Drop("reset", "a scan waiting for the filter was discarded by ~reset");
   filter_ = std::make_unique<core::DpSlamFilter>(options_.dpslam, options_.seed);
+  cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
+  cutter_first_scan_ = 0;
   last_map_stamp_.reset();
   gate_.Reset();
   {
@@ -319,6 +361,9 @@ bool DpSlamNode::LoadState(SaveFile::Request& request, SaveFile::Response& respo
                        " (the running map is unchanged)";
     return true;
   }
+  // The loaded run's sub-maps were cut (and published) by the run that saved it: cut anew from here.
+  cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
+  cutter_first_scan_ = filter_->scans_processed();
   last_map_stamp_.reset();
   {
     std::lock_guard<std::mutex> stats_lock(stats_mutex_);
@@ -359,6 +404,7 @@ void DpSlamNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("scans dropped", s.total_dropped());
   for (const auto& [reason, count] : s.dropped) status.add("dropped: " + reason, count);
   status.add("map updates", s.map_updates);
+  status.add("submaps published", s.submaps);
   status.add("processing time last ms", 1000.0 * s.last_processing_seconds);
   status.add("processing time mean ms", s.processed > 0 ? 1000.0 * s.total_processing_seconds / s.processed : 0.0);
   status.add("processing time max ms", 1000.0 * s.max_processing_seconds);

@@ -8,3 +8,6 @@ dpslam:
   matcher:
     beam_stride: 8
     max_iterations: 30
+# Short segments, so that the 12 s replay yields several sub-maps to check.
+submap:
+  max_distance: 1.0

@@ -7,8 +7,11 @@
 //    sent (scan stamps, ground truth, odometry) is read from the bag itself.
 // 3. Asserts: every scan sent was processed (none dropped: the rate leaves the filter time);
 //    /map holds walls and free space; map -> odom came at >= 20 Hz of the bag's clock; the final
-//    /dpslam/pose is within tolerance of /ground_truth/odom, its heading closer than odometry's.
+//    /dpslam/pose is within tolerance of /ground_truth/odom, its heading closer than odometry's;
+//    /dpslam/submap delivered a chain of sub-maps (ids in order, each starting where the last
+//    ended, within the cut limits), each one's relative pose near the ground truth's.
 #include "sar_slam/ros/msg_conversion.h"
+#include "sar_slam/ros/submap_conversion.h"
 
 #include "../support/child_process.h"
 #include "../support/datasets.h"
@@ -95,7 +98,10 @@ TEST(DpSlamReplay, DemoBagEveryScanProcessedAndTheFinalPoseNearTheGroundTruth) {
   std::optional<nav_msgs::OccupancyGrid> map;
   std::vector<ros::Time> map_to_odom;
   std::map<std::string, std::string> diagnostics;
+  std::vector<sar_slam::Submap> submaps;
   const std::vector<ros::Subscriber> subs = {
+      nh.subscribe<sar_slam::Submap>("/dpslam/submap", 100,
+                                     [&](const sar_slam::Submap::ConstPtr& m) { submaps.push_back(*m); }),
       nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
           "/dpslam/pose", 2000, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { pose = *m; }),
       nh.subscribe<nav_msgs::OccupancyGrid>("/map", 10, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) { map = *m; }),
@@ -234,6 +240,42 @@ TEST(DpSlamReplay, DemoBagEveryScanProcessedAndTheFinalPoseNearTheGroundTruth) {
   EXPECT_NEAR((covariance - covariance.transpose()).cwiseAbs().maxCoeff(), 0.0, 1e-12);
   EXPECT_GT(covariance(0, 0), 0.0);
   EXPECT_GT(covariance(2, 2), 0.0);
+
+  // Sub-maps (dpslam_replay.yaml cuts every metre of odometry): a continuous chain, each segment's
+  // relative pose close to the ground truth's over the same two stamps.
+  std::cout << submaps.size() << " sub-maps\n";
+  EXPECT_EQ(Count(diagnostics, "submaps published"), submaps.size());
+  ASSERT_GE(submaps.size(), 3u);
+  std::optional<core::Submap> previous;
+  for (std::size_t k = 0; k < submaps.size(); ++k) {
+    std::string error;
+    const std::optional<core::Submap> submap = FromRosSubmap(submaps[k], &error);
+    ASSERT_TRUE(submap.has_value()) << "sub-map " << k << ": " << error;
+    EXPECT_EQ(submaps[k].header.frame_id, "map");
+    EXPECT_EQ(submap->id, k);
+    EXPECT_GE(submap->trajectory.size(), 2u);
+    EXPECT_LE(submap->trajectory.size(), 100u);
+    EXPECT_GT(std::count(submap->grid.cells.begin(), submap->grid.cells.end(), core::kMapOccupied), 50)
+        << "sub-map " << k << "'s grid holds no walls";
+    if (previous) {
+      EXPECT_EQ(submap->start.stamp, previous->end.stamp) << "sub-map " << k;
+      EXPECT_NEAR(submap->start.pose.x, previous->end.pose.x, 1e-9) << "sub-map " << k;
+      EXPECT_NEAR(submap->start.pose.y, previous->end.pose.y, 1e-9) << "sub-map " << k;
+    }
+    const auto gt_start = ground_truth.find(ToRosTime(submap->start.stamp));
+    const auto gt_end = ground_truth.find(ToRosTime(submap->end.stamp));
+    ASSERT_NE(gt_start, ground_truth.end());
+    ASSERT_NE(gt_end, ground_truth.end());
+    const core::Pose2D truth_relative = core::Between(gt_start->second, gt_end->second);
+    const core::Pose2D relative = submap->relative();
+    const double position = std::hypot(relative.x - truth_relative.x, relative.y - truth_relative.y);
+    const double angle = std::abs(core::AngleDiff(relative.theta, truth_relative.theta));
+    std::cout << "sub-map " << k << ": " << submap->trajectory.size() << " scans, relative pose " << position << " m, "
+              << angle << " rad from the truth's\n";
+    EXPECT_LT(position, 0.15) << "sub-map " << k;  // worst 0.096 m with these 5 particles
+    EXPECT_LT(angle, 0.03) << "sub-map " << k;
+    previous = submap;
+  }
 }
 
 }  // namespace

@@ -36,6 +36,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -52,6 +53,7 @@ struct DpSlamNodeStats {
   std::uint64_t tf_dropped = 0;    ///< scans the MessageFilter dropped (also in `dropped`)
   std::uint64_t processed = 0;     ///< scans the filter ran on
   std::uint64_t map_updates = 0;   ///< /map publications
+  std::uint64_t submaps = 0;       ///< /dpslam/submap publications
   /// Drops by reason: a ScanVerdict name, "tf_<MessageFilter reason>", "no_odometry_at_stamp: ...",
   /// "no_laser_mount_transform: ...", "busy" (replaced in the slot), "reset" (waiting at ~reset).
   std::map<std::string, std::uint64_t> dropped;
@@ -86,6 +88,12 @@ class DpSlamNode {
   void Drop(const std::string& reason, const std::string& detail);
   void WorkerLoop();
   void Process(const core::ScanInput& input);
+  // Feeds the scan the filter just processed to the sub-map cutter; when a segment is complete it is
+  // frozen and queued for SubmapLoop. Called with filter_mutex_ held.
+  void CutSubmap(const core::ScanInput& input);
+  // Builds each queued sub-map's grid and publishes it, off the filter's thread (a grid of up to
+  // max_scans scans would otherwise delay the next scan).
+  void SubmapLoop();
   void PublishMapToOdom(const ros::TimerEvent& event);
   bool SaveMap(SaveFile::Request& request, SaveFile::Response& response);
   bool Reset(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
@@ -110,6 +118,7 @@ class DpSlamNode {
   ros::Publisher pose_pub_;
   ros::Publisher particles_pub_;
   ros::Publisher entropy_pub_;
+  ros::Publisher submap_pub_;
   ros::ServiceServer save_map_srv_;
   ros::ServiceServer reset_srv_;
   ros::ServiceServer save_state_srv_;
@@ -119,8 +128,12 @@ class DpSlamNode {
   diagnostic_updater::Updater updater_;
   ros::WallTimer diagnostics_timer_;
 
-  std::mutex filter_mutex_;  ///< guards filter_ and last_map_stamp_
+  std::mutex filter_mutex_;  ///< guards filter_, cutter_, cutter_first_scan_ and last_map_stamp_
   std::unique_ptr<core::DpSlamFilter> filter_;
+  // Sub-maps of the scans since the filter started, was reset or loaded a state (cutter_first_scan_
+  // = scans_processed() then): a loaded state's earlier segments are not cut again.
+  std::unique_ptr<core::SubmapCutter> cutter_;
+  std::size_t cutter_first_scan_ = 0;
   std::optional<double> last_map_stamp_;
 
   std::mutex slot_mutex_;  ///< guards slot_ and stop_
@@ -128,6 +141,14 @@ class DpSlamNode {
   std::optional<core::ScanInput> slot_;
   bool stop_ = false;
   std::thread worker_;
+
+  // Frozen sub-maps waiting for their grids. At most one every few scans, each built in well under
+  // a scan's time, so the queue stays short; it is drained before the node stops.
+  std::mutex submap_mutex_;  ///< guards submap_queue_ and submap_stop_
+  std::condition_variable submap_cv_;
+  std::deque<core::FrozenSubmap> submap_queue_;
+  bool submap_stop_ = false;
+  std::thread submap_worker_;
 
   mutable std::mutex stats_mutex_;  ///< guards stats_, map_to_odom_ and last_scan_wall_
   DpSlamNodeStats stats_;

@@ -71,6 +71,8 @@ constexpr std::uint32_t kImageQueueSize = 2;
 constexpr std::uint32_t kLatchedQueueSize = 1;
 /// Regular outputs (paths, poses, markers, diagnostics).
 constexpr std::uint32_t kPublisherQueueSize = 10;
+/// Sub-maps queued for a slow subscriber (each is one segment of the trajectory: none may be lost).
+constexpr std::uint32_t kSubmapQueueSize = 100;
 
 // ---- tf timing ----------------------------------------------------------------------------------
 /// How long a node waits for a transform at a message's stamp before it drops the message.

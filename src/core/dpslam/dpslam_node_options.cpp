@@ -25,6 +25,7 @@ const OptionSchema<DpSlamNodeOptions>& DpSlamNodeOptions::Schema() {
           .Double("diagnostic_period", &O::diagnostic_period, Range::OpenClosed(0.0, 60.0),
                   "seconds between /diagnostics reports (read by diagnostic_updater)")
           .Nested("dpslam", &O::dpslam)
+          .Nested("submap", &O::submap)
           .Rule("frame names are not empty", {"map_frame", "odom_frame", "base_frame"},
                 [](const O& o) { return !o.map_frame.empty() && !o.odom_frame.empty() && !o.base_frame.empty(); })
           .Rule("map_frame, odom_frame and base_frame differ", {"map_frame", "odom_frame", "base_frame"},

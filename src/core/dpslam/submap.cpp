@@ -75,6 +75,18 @@ bool SubmapCutter::Push(const LaserScan& scan, const Pose2D& odom_pose, const Po
 }
 
 Submap SubmapCutter::Cut(const Trajectory2D& best_trajectory, const std::vector<WeightedPose>& particles) {
+  return BuildSubmapGrid(Freeze(best_trajectory, particles));
+}
+
+Submap BuildSubmapGrid(const FrozenSubmap& frozen) {
+  Submap submap = frozen.submap;
+  OccupancyGrid grid(frozen.grid);
+  for (const FrozenSubmap::Scan& s : frozen.scans) grid.InsertScan(ScanToBeams(s.scan, s.laser_in_start));
+  submap.grid = grid.ToMapData();
+  return submap;
+}
+
+FrozenSubmap SubmapCutter::Freeze(const Trajectory2D& best_trajectory, const std::vector<WeightedPose>& particles) {
   if (best_trajectory.size() != scans_pushed_) {
     throw std::invalid_argument("SubmapCutter::Cut: the best trajectory has " + std::to_string(best_trajectory.size()) +
                                 " poses for " + std::to_string(scans_pushed_) + " scans pushed");
@@ -86,19 +98,21 @@ Submap SubmapCutter::Cut(const Trajectory2D& best_trajectory, const std::vector<
   const Pose2D lineage_start = best_trajectory[first_index_].pose;
   const Pose2D start = anchor_ ? *anchor_ : lineage_start;
 
-  Submap submap;
+  FrozenSubmap frozen;
+  frozen.grid = options_.grid;
+  Submap& submap = frozen.submap;
   submap.id = next_id_++;
-  OccupancyGrid grid(options_.grid);
   for (std::size_t k = 0; k < segment_.size(); ++k) {
     const StampedPose2D& best = best_trajectory[first_index_ + k];
     // The first pose is the anchor itself, not start ⊕ (a rounded identity): boundaries are equal.
     const Pose2D in_start = k == 0 ? Pose2D() : Between(lineage_start, best.pose);
     submap.trajectory.emplace_back(best.stamp, k == 0 ? start : start * in_start);
-    grid.InsertScan(ScanToBeams(segment_[k].scan, in_start * segment_[k].mount));
+    // The segment's scans move into the frozen sub-map; the last stays as the next one's first.
+    const Pose2D laser = in_start * segment_[k].mount;
+    frozen.scans.push_back({k + 1 < segment_.size() ? std::move(segment_[k].scan) : segment_[k].scan, laser});
   }
   submap.start = submap.trajectory.front();
   submap.end = submap.trajectory.back();
-  submap.grid = grid.ToMapData();
   // The cloud is where the particles are now, at the segment's last scan; the best particle's
   // start pose is the frame (the particles' own start poses are not part of the filter's API).
   submap.relative_covariance = CloudCovarianceInFrame(particles, lineage_start);
@@ -111,7 +125,7 @@ Submap SubmapCutter::Cut(const Trajectory2D& best_trajectory, const std::vector<
   anchor_ = submap.end.pose;
   distance_ = 0.0;
   rotation_ = 0.0;
-  return submap;
+  return frozen;
 }
 
 }  // namespace sar_slam::core

@@ -10,6 +10,7 @@
 
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/dpslam/dpslam_filter.h"
+#include "sar_slam/core/dpslam/submap.h"
 
 #include <string>
 
@@ -34,6 +35,9 @@ struct DpSlamNodeOptions {
   /// Seconds between diagnostics (read by diagnostic_updater itself; declared so it is checked).
   double diagnostic_period = 1.0;
   DpSlamOptions dpslam;
+  /// When the best particle's segment is frozen into a sub-map on /dpslam/submap; the keys of
+  /// offline_mapper.yaml's `submap:` section.
+  SubmapOptions submap;
 
   static const OptionSchema<DpSlamNodeOptions>& Schema();
   Status Validate() const { return Schema().Validate(*this); }

@@ -75,6 +75,22 @@ struct Submap {
 /// @return a symmetric positive semi-definite matrix; zero for an empty cloud or one particle.
 Eigen::Matrix3d CloudCovarianceInFrame(const std::vector<WeightedPose>& cloud, const Pose2D& frame);
 
+/// A sub-map whose poses are frozen but whose grid is not built yet: what Cut does on the filter's
+/// time is Freeze (cheap), the grid (BuildSubmapGrid: every scan of the segment into a log-odds
+/// grid) may be built on another thread.
+struct FrozenSubmap {
+  Submap submap;  ///< everything but the grid
+  struct Scan {
+    LaserScan scan;
+    Pose2D laser_in_start;  ///< the laser's pose in the sub-map's start frame
+  };
+  std::vector<Scan> scans;
+  GridOptions grid;
+};
+
+/// The frozen sub-map with its grid.
+Submap BuildSubmapGrid(const FrozenSubmap& frozen);
+
 /// Cuts the trajectory of a particle filter into sub-maps. Feed it every scan right after the
 /// filter processed it; it decides from the odometry when a segment is complete.
 class SubmapCutter {
@@ -91,6 +107,8 @@ class SubmapCutter {
   /// @throws std::invalid_argument when best_trajectory does not hold one pose per scan pushed, or
   ///         the segment has fewer than two scans.
   Submap Cut(const Trajectory2D& best_trajectory, const std::vector<WeightedPose>& particles);
+  /// Cut without the grid: BuildSubmapGrid(Freeze(...)) is Cut(...). Same preconditions.
+  FrozenSubmap Freeze(const Trajectory2D& best_trajectory, const std::vector<WeightedPose>& particles);
 
   /// Push, then Cut when a limit was reached, taking the pieces from a filter (BestTrajectory and
   /// Particles are only asked for on a cut: building the best trajectory walks the whole path).
