@@ -11,7 +11,9 @@ PACKAGES=(
   libstd-srvs-dev libtf2-ros-dev libtf2-geometry-msgs-dev librosbag-dev python3-rosbag
   libcv-bridge-dev libimage-transport-dev libcamera-info-manager-dev libcamera-calibration-parsers-dev libdiagnostic-updater-dev
   liblaser-geometry-dev libpcl-conversions-dev ros-robot-state-publisher
-  python3-rostest librostest-dev rviz python3-tf2-ros
+  python3-rostest librostest-dev rviz python3-tf2-ros libmessage-filters-dev
+  # message definitions for rostopic echo of /diagnostics and /map (the README's commands)
+  python3-diagnostic-msgs python3-nav-msgs python3-geometry-msgs python3-sensor-msgs
   # algorithms
   libeigen3-dev libopencv-dev libpcl-dev liboctomap-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
   # real stereo calibration pairs (/usr/share/mrpt/datasets/stereo-calib) for the stereo_calibrate test
