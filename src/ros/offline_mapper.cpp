@@ -8,6 +8,12 @@
 #include "sar_slam/core/mapping/pipeline_factory.h"
 #include "sar_slam/core/viz/map_render.h"
 #include "sar_slam/ros/bag_scan_reader.h"
+#include "sar_slam/ros/msg_conversion.h"
+#include "sar_slam/ros/node_constants.h"
+
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -92,8 +98,28 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"tf_rejected\": " << r.tf_rejected << ",\n"
       << "  \"map_agreement\": " << r.map_agreement << ",\n"
       << "  \"map_agreement_endpoints\": " << r.agreement_endpoints << ",\n"
-      << "  \"submaps\": " << r.submaps << "\n"
+      << "  \"submaps\": " << r.submaps << ",\n"
+      << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
+      << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
+}
+
+// The bag's ground truth (kGroundTruthOdomTopic, as make_demo_bag and carmen_to_bag write it) as a
+// trajectory in stamp order; messages whose pose or stamp is not usable are counted in *skipped.
+core::Trajectory2D ReadGroundTruth(const std::string& bag_path, std::size_t* skipped) {
+  core::Trajectory2D out;
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kGroundTruthOdomTopic))) {
+    const nav_msgs::Odometry::ConstPtr odom = m.instantiate<nav_msgs::Odometry>();
+    const std::optional<core::Pose2D> pose = odom ? FromRosPose(odom->pose.pose) : std::nullopt;
+    if (!pose || odom->header.stamp.isZero()) {
+      ++*skipped;
+      continue;
+    }
+    out.emplace_back(FromRosTime(odom->header.stamp), *pose);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
+  return out;
 }
 
 }  // namespace
@@ -151,6 +177,9 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     const std::string out = options.out_dir + "/";
     core::SaveMap(map, out + "map");
     core::WriteTumFile(out + "trajectory.tum", trajectory);
+    const core::Trajectory2D ground_truth = ReadGroundTruth(options.bag, &report.ground_truth_skipped);
+    if (!ground_truth.empty()) core::WriteTumFile(out + "ground_truth.tum", ground_truth);
+    report.ground_truth_poses = ground_truth.size();
     core::WriteMapPng(out + "map.png", map, trajectory);
     if (auto* dpslam = dynamic_cast<core::DpSlamPipeline*>(&pipeline)) {
       dpslam->FinishSubmaps();

@@ -30,6 +30,15 @@ TEST(DpSlamScaling, MedianUpdateMsSplitsResamplingUpdatesFromTheOthers) {
   EXPECT_EQ(MedianUpdateMs(run, true), 0.0);
 }
 
+TEST(DpSlamScaling, QuarterMediansTakeTheFirstAndLastQuarter) {
+  ScalingRun run;
+  run.update_ms = {5.0, 1.0, 3.0, 3.0, 3.0, 3.0, 9.0, 7.0};
+  EXPECT_EQ(QuarterMedianMs(run, false), 1.0);  // {5, 1}: nearest-rank median is the smaller
+  EXPECT_EQ(QuarterMedianMs(run, true), 7.0);   // {9, 7}
+  run.update_ms = {1.0, 2.0, 3.0};
+  EXPECT_EQ(QuarterMedianMs(run, false), 0.0);
+}
+
 TEST(DpSlamScaling, BothStoresRunTheSameFilterOverTheSameScans) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;

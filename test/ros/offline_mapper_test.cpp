@@ -5,6 +5,7 @@
 #include "sar_slam/ros/offline_mapper.h"
 
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
@@ -84,6 +85,19 @@ TEST_F(OfflineMapperTest, DropsAndCountsEveryKindOfBadScan) {
     write(Scan(6.0, 11, "camera"));       // no base_link -> camera transform
     write(Scan(12.0, 11));                // after the last odometry: no odometry at the stamp
     write(Scan(7.0, 11));                 // used
+    // Ground truth: two good poses (out of stamp order) and one with a non-unit quaternion.
+    nav_msgs::Odometry truth;
+    truth.header.frame_id = "world";
+    truth.pose.pose.orientation.w = 1.0;
+    truth.header.stamp = ros::Time(3.0);
+    truth.pose.pose.position.x = 0.2;
+    bag.write("/ground_truth/odom", truth.header.stamp, truth);
+    truth.header.stamp = ros::Time(2.0);
+    truth.pose.pose.position.x = 0.1;
+    bag.write("/ground_truth/odom", ros::Time(3.1), truth);
+    truth.header.stamp = ros::Time(4.0);
+    truth.pose.pose.orientation.w = 5.0;
+    bag.write("/ground_truth/odom", truth.header.stamp, truth);
   }
   OfflineMapperOptions options;
   options.bag = bag_path;
@@ -109,6 +123,13 @@ TEST_F(OfflineMapperTest, DropsAndCountsEveryKindOfBadScan) {
   for (const char* file : {"map.pgm", "map.yaml", "map.png", "stats.json"}) {
     EXPECT_TRUE(fs::exists(options.out_dir + "/" + file)) << file;
   }
+  // The bag's ground truth, in stamp order, the malformed pose counted.
+  const core::TumReadResult truth = core::ReadTumFile(options.out_dir + "/ground_truth.tum");
+  ASSERT_EQ(truth.poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(truth.poses[0].stamp, 2.0);
+  EXPECT_NEAR(truth.poses[1].pose.x, 0.2, 1e-12);
+  EXPECT_EQ(r.ground_truth_poses, 2u);
+  EXPECT_EQ(r.ground_truth_skipped, 1u);
   std::ifstream stats(options.out_dir + "/stats.json");
   const std::string json((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"stamp_not_increasing\": 2"), std::string::npos) << json;

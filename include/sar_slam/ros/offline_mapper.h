@@ -2,6 +2,8 @@
 // CPU allows, and writes the output folder every pipeline shares:
 //   map.pgm + map.yaml   map_server format (trinary)
 //   trajectory.tum       the final estimate of the base_link pose at every scan used
+//   ground_truth.tum     the bag's /ground_truth/odom (nav_msgs/Odometry), when it has any, to score
+//                        trajectory.tum with evaluate_trajectory (malformed poses are skipped and counted)
 //   stats.json           wall and CPU seconds, peak memory, scans used and dropped by reason, map agreement
 //   map.png              the map with the trajectory drawn
 //   submaps.json, submaps/NNN.pgm+yaml   the dpslam pipeline's sub-maps (core/dpslam/submap_io.h)
@@ -42,6 +44,8 @@ struct OfflineMapperReport {
   std::size_t agreement_endpoints = 0;
   double bag_seconds = 0.0;     ///< recorded duration of the scans used
   std::size_t submaps = 0;      ///< sub-maps written (dpslam pipeline)
+  std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
+  std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
 };
 
 /// Runs the whole job. @return the report, or the reason nothing could be written (unreadable bag,

@@ -66,6 +66,13 @@ double MedianUpdateMs(const ScalingRun& run, bool resampled) {
   return NearestRankQuantile(std::move(selected), 0.5);
 }
 
+double QuarterMedianMs(const ScalingRun& run, bool last) {
+  const std::size_t quarter = run.update_ms.size() / 4;
+  if (quarter == 0) return 0.0;
+  const auto begin = last ? run.update_ms.end() - static_cast<std::ptrdiff_t>(quarter) : run.update_ms.begin();
+  return NearestRankQuantile(std::vector<double>(begin, begin + static_cast<std::ptrdiff_t>(quarter)), 0.5);
+}
+
 bool IdenticalTrajectories(const Trajectory2D& a, const Trajectory2D& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -78,20 +85,21 @@ bool IdenticalTrajectories(const Trajectory2D& a, const Trajectory2D& b) {
 }
 
 std::string ScalingTableHeader() {
-  char line[200];
-  std::snprintf(line, sizeof line, "%-9s %9s %10s %10s %12s %12s %10s %10s %10s %7s %11s %11s", "store", "particles",
-                "median_ms", "p90_ms", "resample_ms", "other_ms", "peak_MiB", "final_MiB", "entries", "nodes",
-                "resamplings", "copied_MiB");
+  char line[240];
+  std::snprintf(line, sizeof line, "%-9s %9s %10s %10s %12s %12s %10s %10s %10s %10s %10s %7s %11s %11s", "store",
+                "particles", "median_ms", "p90_ms", "resample_ms", "other_ms", "first_q_ms", "last_q_ms", "peak_MiB",
+                "final_MiB", "entries", "nodes", "resamplings", "copied_MiB");
   return line;
 }
 
 std::string FormatScalingRow(const ScalingRun& run) {
   constexpr double kMiB = 1024.0 * 1024.0;
-  char line[200];
-  std::snprintf(line, sizeof line, "%-9s %9d %10.2f %10.2f %12.2f %12.2f %10.1f %10.1f %10zu %7zu %11zu %11.1f",
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "%-9s %9d %10.2f %10.2f %12.2f %12.2f %10.2f %10.2f %10.1f %10.1f %10zu %7zu %11zu %11.1f",
                 ToString(run.store).c_str(), run.particles, NearestRankQuantile(run.update_ms, 0.5),
                 NearestRankQuantile(run.update_ms, 0.9), MedianUpdateMs(run, true), MedianUpdateMs(run, false),
-                run.peak_bytes / kMiB, run.final_bytes / kMiB, run.entries, run.nodes, run.resamplings,
+                QuarterMedianMs(run, false), QuarterMedianMs(run, true), run.peak_bytes / kMiB, run.final_bytes / kMiB, run.entries, run.nodes, run.resamplings,
                 run.copied_bytes / kMiB);
   return line;
 }

@@ -53,9 +53,14 @@ bool IdenticalTrajectories(const Trajectory2D& a, const Trajectory2D& b);
 /// 0 when there is none.
 double MedianUpdateMs(const ScalingRun& run, bool resampled);
 
+/// The median of the update times of the first (`last` false) or the last quarter of the updates:
+/// how the cost changes as the map grows. 0 when there are fewer than four updates.
+double QuarterMedianMs(const ScalingRun& run, bool last);
+
 /// The table the benchmark prints: a header line, then one line per run (store, particles, median
-/// and p90 ms per update, median ms of the updates that resampled and of the others, peak and final
-/// store MiB, grid entries, tree nodes, resamplings, MiB copied by AddChild).
+/// and p90 ms per update, median ms of the updates that resampled and of the others, median ms of
+/// the first and of the last quarter of the updates, peak and final store MiB, grid entries, tree
+/// nodes, resamplings, MiB copied by AddChild).
 std::string ScalingTableHeader();
 std::string FormatScalingRow(const ScalingRun& run);
 
