@@ -4,10 +4,22 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace sar_slam::core {
 namespace {
+
+// The first `count` frames of the demo world's office loop driven with a 3 % odometry scale error
+// (drive seed `seed`); *drive receives the drive options (the laser mount).
+std::vector<DriveFrame> DriftingOfficeLoop(std::uint64_t seed, std::size_t count, DriveOptions* drive) {
+  const DemoScenario demo = OfficeLoopDemo();
+  drive->drift.scale_error = 0.03;
+  drive->seed = seed;
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, *drive);
+  frames.resize(std::min(count, frames.size()));
+  return frames;
+}
 
 // The demo office world driven with strongly drifting odometry (3 % scale, 2 deg/m heading bias)
 // and a long-range laser (SICK LMS200): the filter must recover the true trajectory far better than
@@ -65,19 +77,11 @@ TEST(DpSlamFilter, SameSeedSameTrajectory) {
   }
 }
 
-// save_state then load_state continues to the same result as an uninterrupted run: the state file
-// holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
-// random engine). The restored filter is built with another seed on purpose: the seed must come
-// from the file.
 // The particles' steps run on several threads; their number changes nothing, not even the bytes of
 // the state file (the grid's cell lists included).
 TEST(DpSlamFilter, ThreadCountChangesNothing) {
-  const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
-  drive.drift.scale_error = 0.03;
-  drive.seed = 2;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(90);
+  const std::vector<DriveFrame> frames = DriftingOfficeLoop(2, 90, &drive);
   std::string first_state;
   for (const int threads : {1, 2, 3}) {
     DpSlamOptions options;
@@ -97,13 +101,13 @@ TEST(DpSlamFilter, ThreadCountChangesNothing) {
   }
 }
 
+// save_state then load_state continues to the same result as an uninterrupted run: the state file
+// holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
+// random engine). The restored filter is built with another seed on purpose: the seed must come
+// from the file.
 TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
-  const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
-  drive.drift.scale_error = 0.03;
-  drive.seed = 5;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(120);
+  const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 120, &drive);
   DpSlamOptions options;
   options.particles = 6;
   options.resample_fraction = 0.9;  // resample often, so the tree branches and merges

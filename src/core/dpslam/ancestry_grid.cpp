@@ -157,10 +157,7 @@ void AncestryGrid::Accumulate(const std::vector<View>& views, const std::vector<
       const NodeId leaf = views[k].leaf();
       std::vector<LatticeCell>& listed = nodes_[leaf].cells[s];
       for (const CellIncrements::Item& item : increments[k].stripe(s)) {
-        const CellEvidence* now = Find(views[k], item.cell);
-        CellEvidence next = now != nullptr ? *now : CellEvidence{};
-        next.distance += item.delta.distance;
-        next.stops += item.delta.stops;
+        const CellEvidence next = AddedEvidence(Find(views[k], item.cell), item.delta);
         if (SetEntry(*CellEntries(item.cell), leaf, next)) {
           listed.push_back(item.cell);
           ++added;

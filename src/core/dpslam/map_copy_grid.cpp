@@ -142,10 +142,7 @@ void MapCopyGrid::Accumulate(const std::vector<View>& views, const std::vector<C
     Map& map = nodes_[view.leaf()].map;
     for (int s = 0; s < CellIncrements::kStripes; ++s) {
       for (const CellIncrements::Item& item : increments[static_cast<std::size_t>(k)].stripe(s)) {
-        const CellEvidence* now = Find(view, item.cell);
-        CellEvidence next = now != nullptr ? *now : CellEvidence{};
-        next.distance += item.delta.distance;
-        next.stops += item.delta.stops;
+        const CellEvidence next = AddedEvidence(Find(view, item.cell), item.delta);
         if (SetCell(map, item.cell, next)) ++added[static_cast<std::size_t>(k)];
       }
     }

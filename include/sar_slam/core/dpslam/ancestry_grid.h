@@ -36,6 +36,14 @@ struct CellEvidence {
   bool operator==(const CellEvidence& o) const { return distance == o.distance && stops == o.stops; }
 };
 
+/// `now` (nullptr: a cell never observed) with `delta` added: what a grid's Accumulate writes.
+inline CellEvidence AddedEvidence(const CellEvidence* now, const CellEvidence& delta) {
+  CellEvidence next = now != nullptr ? *now : CellEvidence{};
+  next.distance += delta.distance;
+  next.stops += delta.stops;
+  return next;
+}
+
 /// A cell of the global lattice: (floor(x / resolution), floor(y / resolution)).
 using LatticeCell = Eigen::Vector2i;
 
