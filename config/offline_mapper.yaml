@@ -70,6 +70,14 @@ dpslam:
     max_iterations: 30
     endpoint_sigma: 0.05
     beam_stride: 2
+    # Climb the posterior: the endpoints' log field plus the motion model's log prior around the
+    # particle's prediction (false: the endpoint score alone, which slides along corridors).
+    motion_prior: true
+    log_field_floor: -3.0
+    # Draw the particle from the Gaussian around the top (GMapping's improved proposal); the scan's
+    # curvature counts proposal_sharpness times in its covariance.
+    sample_posterior: true
+    proposal_sharpness: 6.0
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).
   local_matcher:

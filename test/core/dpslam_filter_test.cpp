@@ -23,9 +23,8 @@ std::vector<DriveFrame> DriftingOfficeLoop(std::uint64_t seed, std::size_t count
 
 // The demo office world driven with strongly drifting odometry (3 % scale, 2 deg/m heading bias)
 // and a long-range laser (SICK LMS200): the filter must recover the true trajectory far better than
-// the odometry does (measured: odometry 0.45 m, DP-SLAM 0.017 m). With the URG-04LX's 5.6 m in the
-// demo's 15 m corridors the along-corridor direction is unobservable for long stretches and the
-// filter currently ends 1.46 m off: an open problem of the DP-SLAM issue, not hidden here.
+// the odometry does (measured: odometry 0.45 m, DP-SLAM 0.019 m). The URG-04LX in the same drive
+// is the next test's.
 TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
@@ -55,6 +54,42 @@ TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
   EXPECT_EQ(filter.grid().CheckInvariants(), "");
   std::cout << "ATE odometry " << odometry_ate << " m, DP-SLAM " << slam_ate << " m, " << filter.resamplings()
             << " resamplings, " << filter.grid().entry_count() << " grid entries\n";
+}
+
+// The same drifting drive seen by the URG-04LX (5.6 m) in the demo's 15 m corridors: for long
+// stretches the walls say nothing about the position along the corridor. A climb of the endpoint
+// score alone slides along it; the climb of the posterior (motion_prior) keeps the odometry's
+// position there and corrects the rest, so it must end well below the odometry's error, and below
+// the score-only climb's.
+TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions drive;
+  drive.drift.scale_error = 0.03;
+  drive.drift.heading_bias_per_metre = 0.035;
+  drive.seed = 3;
+  drive.laser = LaserProfile::HokuyoUrg04lx();
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  frames.resize(std::min<std::size_t>(frames.size(), 400));
+  const auto run = [&](bool motion_prior) {
+    DpSlamOptions options;
+    options.particles = 8;
+    options.matcher.motion_prior = motion_prior;
+    DpSlamFilter filter(options, 42);
+    Trajectory2D truth, odometry;
+    for (std::size_t i = 0; i < frames.size(); i += 4) {
+      filter.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+      truth.emplace_back(frames[i].stamp, frames[i].truth);
+      odometry.emplace_back(frames[i].stamp, frames[i].odom);
+    }
+    return std::make_pair(EvaluateTrajectory(truth, odometry).ate_rmse,
+                          EvaluateTrajectory(truth, filter.BestTrajectory()).ate_rmse);
+  };
+  const auto [odometry_ate, posterior_ate] = run(true);
+  const double score_only_ate = run(false).second;
+  std::cout << "ATE odometry " << odometry_ate << " m, posterior climb " << posterior_ate << " m, score-only climb "
+            << score_only_ate << " m\n";
+  EXPECT_LT(posterior_ate, odometry_ate / 2.0);
+  EXPECT_LT(posterior_ate, score_only_ate);
 }
 
 TEST(DpSlamFilter, SameSeedSameTrajectory) {

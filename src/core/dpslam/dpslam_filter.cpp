@@ -18,7 +18,15 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
           .Int("max_iterations", &O::max_iterations, Range::Closed(1, 1000), "bound on hill-climbing moves")
           .Double("endpoint_sigma", &O::endpoint_sigma, Range::OpenClosed(0.0, 1.0),
                   "spread of the endpoint score around an obstacle cell's centre, m")
-          .Int("beam_stride", &O::beam_stride, Range::Closed(1, 100), "use every n-th beam when matching");
+          .Int("beam_stride", &O::beam_stride, Range::Closed(1, 100), "use every n-th beam when matching")
+          .Bool("motion_prior", &O::motion_prior,
+                "climb the endpoints' log field plus the motion model's log prior, not the endpoint score")
+          .Double("log_field_floor", &O::log_field_floor, Range::Closed(-50.0, -0.01),
+                  "log field of an endpoint far from every obstacle (motion_prior)")
+          .Bool("sample_posterior", &O::sample_posterior,
+                "draw each particle from the Gaussian around the top of its posterior (motion_prior)")
+          .Double("proposal_sharpness", &O::proposal_sharpness, Range::Closed(1.0, 1000.0),
+                  "factor on the scan's curvature in that Gaussian's covariance (sample_posterior)");
   return schema;
 }
 

@@ -49,6 +49,20 @@ struct ScanMatcherOptions {
   int max_iterations = 30;       ///< bound on the number of moves
   double endpoint_sigma = 0.05;  ///< m, spread of the endpoint score around a cell centre
   int beam_stride = 2;           ///< use every n-th beam when matching
+  /// Climb the posterior instead of the endpoint score alone: the endpoints' log field (each point
+  /// counted as one weighted beam) plus the log of the motion model's Gaussian around the
+  /// particle's odometry prediction, so the climb does not slide along a wall or a corridor.
+  bool motion_prior = true;
+  double log_field_floor = -3.0;  ///< log field of an endpoint far from every obstacle
+  /// Draw each particle from the Gaussian (Laplace) approximation of its posterior around the top
+  /// of the climb (GMapping's improved proposal), not the top itself: along a corridor, where the
+  /// scan says nothing, the particles keep the odometry's spread, and a loop can pick the right one.
+  bool sample_posterior = true;
+  /// The scan's curvature is multiplied by this in that Gaussian's covariance: 1 draws from the
+  /// tempered posterior the climb maximises; more draws closer to its top across the walls while
+  /// leaving the odometry's spread along them. 6 (the matcher's gain on the default strides, so the
+  /// endpoints count untempered) was the best of 1 and 6 on intel and aces (BENCHMARKS.md).
+  double proposal_sharpness = 6.0;
 
   static const OptionSchema<ScanMatcherOptions>& Schema();
 };
@@ -147,6 +161,11 @@ class BasicDpSlamFilter {
   // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
   // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
   // field at a cell centre (the best Gaussian of the obstacle cells around it, from nine ratios).
+  // The motion model's Gaussian around a particle's odometry prediction, in the world frame.
+  struct MotionPrior {
+    Pose2D mean;
+    Eigen::Matrix3d information;
+  };
   // Dense windows over the box around the scan's ends hold them; cells outside go to a hash table.
   class MatchCache {
    public:
@@ -171,8 +190,16 @@ class BasicDpSlamFilter {
   std::vector<Eigen::Vector2d> MatchPoints(const LaserScan& scan) const;
   double EndpointScore(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
                        const Pose2D& mount) const;
+  // The endpoints' log field over the gain of as many weighted beams: the scan's part of the
+  // posterior the climb maximises.
+  double LogFieldScore(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
+                       const Pose2D& mount) const;
+  MotionPrior PriorOf(const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const;
+  // The climb from `start`; with motion_prior it climbs the posterior and, when `covariance` is
+  // given, stores there the Laplace covariance of the posterior at the top (the inverse of its
+  // curvature: the scan's, from finite differences and clipped to be positive, plus the prior's).
   Pose2D Match(const typename Grid::View& view, const Pose2D& start, const std::vector<Eigen::Vector2d>& points,
-               const Pose2D& mount) const;
+               const Pose2D& mount, const MotionPrior& prior, Eigen::Matrix3d* covariance) const;
   double Weight(const typename Grid::View& view, const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
   // What the scan adds to a particle's map at `base` (traced without the map, so it runs in
   // parallel); the grid's Accumulate adds it to each particle's view.

@@ -7,10 +7,13 @@
 #include "sar_slam/core/dpslam/resampling.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace sar_slam::core {
@@ -112,8 +115,34 @@ double BasicDpSlamFilter<Grid>::EndpointScore(MatchCache& cache, const Pose2D& b
 }
 
 template <typename Grid>
+double BasicDpSlamFilter<Grid>::LogFieldScore(MatchCache& cache, const Pose2D& base,
+                                              const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
+  const Pose2D sensor = base * mount;
+  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
+  const double floor = options_.matcher.log_field_floor, floor_field = std::exp(floor);
+  double log_field = 0.0;
+  for (const Eigen::Vector2d& p : points) {
+    const double f = cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y()));
+    log_field += f > floor_field ? std::log(f) : floor;
+  }
+  // Each point stands for matcher.beam_stride beams, as each weighted beam for weight_beam_stride.
+  return log_field * options_.matcher.beam_stride / (options_.weight_gain * options_.weight_beam_stride);
+}
+
+template <typename Grid>
+typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
+    const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  rotation.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(previous.theta).toRotationMatrix();
+  // A floor (1 cm, 0.2 deg) keeps the information finite when the robot stands still.
+  const Eigen::Matrix3d floor = Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal();
+  return {previous * increment, (rotation * step_covariance * rotation.transpose() + floor).inverse()};
+}
+
+template <typename Grid>
 Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pose2D& start,
-                                      const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
+                                      const std::vector<Eigen::Vector2d>& points, const Pose2D& mount,
+                                      const MotionPrior& prior, Eigen::Matrix3d* covariance) const {
   // The windows cover the scan's ends at the start pose, and a metre around them for the climb.
   const Pose2D sensor = start * mount;
   const double res = options_.resolution;
@@ -127,8 +156,16 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
   const LatticeCell min = ((lo - margin) / res).array().floor().template cast<int>();
   const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
   MatchCache cache(*this, view, ThreadScratch(), min, max);
+  const auto log_prior = [&](const Pose2D& p) {
+    const Eigen::Vector3d d(p.x - prior.mean.x, p.y - prior.mean.y, NormalizeAngle(p.theta - prior.mean.theta));
+    return -0.5 * d.dot(prior.information * d);
+  };
+  const auto objective = [&](const Pose2D& p) {
+    return options_.matcher.motion_prior ? LogFieldScore(cache, p, points, mount) + log_prior(p)
+                                         : EndpointScore(cache, p, points, mount);
+  };
   Pose2D pose = start;
-  double score = EndpointScore(cache, pose, points, mount);
+  double score = objective(pose);
   double linear = options_.matcher.linear_step, angular = options_.matcher.angular_step;
   int refinements = 0, iterations = 0;
   while (refinements <= options_.matcher.refinements && iterations < options_.matcher.max_iterations) {
@@ -137,7 +174,7 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
     double best_score = score;
     for (const Pose2D& m : moves) {
       const Pose2D candidate(pose.x + m.x, pose.y + m.y, NormalizeAngle(pose.theta + m.theta));
-      const double s = EndpointScore(cache, candidate, points, mount);
+      const double s = objective(candidate);
       if (s > best_score) {
         best_score = s;
         best_pose = candidate;
@@ -152,6 +189,29 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
       angular /= 2.0;
       ++refinements;
     }
+  }
+  if (covariance != nullptr && options_.matcher.motion_prior) {
+    // The scan's curvature by central differences, half a cell and one angular step wide.
+    const Eigen::Vector3d h(res / 2.0, res / 2.0, options_.matcher.angular_step);
+    const auto at = [&](const Eigen::Vector3d& d) {
+      return LogFieldScore(cache, Pose2D(pose.x + d.x(), pose.y + d.y(), NormalizeAngle(pose.theta + d.z())), points,
+                           mount);
+    };
+    const double f0 = at(Eigen::Vector3d::Zero());
+    Eigen::Matrix3d curvature;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d ei = Eigen::Vector3d::Unit(i) * h(i);
+      curvature(i, i) = -(at(ei) + at(-ei) - 2.0 * f0) / (h(i) * h(i));
+      for (int j = 0; j < i; ++j) {
+        const Eigen::Vector3d ej = Eigen::Vector3d::Unit(j) * h(j);
+        curvature(i, j) = curvature(j, i) = -(at(ei + ej) - at(ei - ej) - at(ej - ei) + at(-ei - ej)) / (4.0 * h(i) * h(j));
+      }
+    }
+    // A saddle or a ridge of the field adds no information: its negative curvature is clipped.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(curvature);
+    const Eigen::Matrix3d scan_information =
+        eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+    *covariance = (options_.matcher.proposal_sharpness * scan_information + prior.information).inverse();
   }
   return pose;
 }
@@ -234,8 +294,22 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   const Pose2D local_previous = local_pose_;
   local_pose_ = local_matcher_.Update(scan, mount, local_previous * Between(last_odom_, odom_pose)).pose;
   // 2. Each particle's sample of that increment; drawn in order so the result is the same for any
-  //    thread count.
-  for (Particle& p : particles_) p.pose = motion_.Sample(p.pose, local_previous, local_pose_, rng_);
+  //    thread count. The matcher's prior is the motion model's Gaussian around the increment.
+  const Pose2D increment = Between(local_previous, local_pose_);
+  const Eigen::Matrix3d step_covariance = motion_.StepCovariance(local_previous, local_pose_);
+  const bool sample_posterior =
+      options_.matcher.enabled && options_.matcher.motion_prior && options_.matcher.sample_posterior;
+  std::vector<MotionPrior> priors;
+  std::vector<Eigen::Vector3d> posterior_noise;  // standard normal draws for sample_posterior
+  std::normal_distribution<double> standard_normal;
+  for (Particle& p : particles_) {
+    priors.push_back(PriorOf(p.pose, increment, step_covariance));
+    p.pose = motion_.Sample(p.pose, local_previous, local_pose_, rng_);
+    if (sample_posterior) {
+      const double u = standard_normal(rng_), v = standard_normal(rng_), w = standard_normal(rng_);
+      posterior_noise.emplace_back(u, v, w);
+    }
+  }
   // 3. Proposal and weight, each particle against its own view of the map (read only here).
   const int count = static_cast<int>(particles_.size());
   const int threads = Threads();
@@ -244,8 +318,15 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   for (int i = 0; i < count; ++i) {
     Particle& p = particles_[static_cast<std::size_t>(i)];
     const typename Grid::View view = grid_.MakeView(p.node);
-    if (options_.matcher.enabled) p.pose = Match(view, p.pose, points, mount);
+    const std::size_t k = static_cast<std::size_t>(i);
+    Eigen::Matrix3d covariance;
+    if (options_.matcher.enabled) p.pose = Match(view, p.pose, points, mount, priors[k], sample_posterior ? &covariance : nullptr);
+    // The weight is the scan's likelihood at the top; the particle is then drawn around it.
     p.log_weight += Weight(view, p.pose, scan, mount) / options_.weight_gain;
+    if (sample_posterior) {
+      const Eigen::Vector3d d = Eigen::LLT<Eigen::Matrix3d>(covariance).matrixL() * posterior_noise[k];
+      p.pose = Pose2D(p.pose.x + d.x(), p.pose.y + d.y(), NormalizeAngle(p.pose.theta + d.z()));
+    }
   }
   for (Particle& p : particles_) {
     p.trajectory = std::make_shared<const PoseLink>(PoseLink{{scan.stamp, p.pose}, p.trajectory});
