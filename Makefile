@@ -31,7 +31,7 @@ build: deps workspace
 
 demo: build
 	@rm -rf $(ROOT)/out/demo && mkdir -p $(ROOT)/out/demo
-	$(ROOT)/scripts/run offline_mapper --bag $(DEMO_BAG) --pipeline odometry --out $(ROOT)/out/demo --seed 1
+	$(ROOT)/scripts/run offline_mapper --bag $(DEMO_BAG) --pipeline dpslam --out $(ROOT)/out/demo --seed 1
 	@echo "the trajectory against the bag's ground truth:"
 	$(ROOT)/scripts/run evaluate_trajectory $(ROOT)/out/demo/ground_truth.tum $(ROOT)/out/demo/trajectory.tum
 	@echo "demo outputs in $(ROOT)/out/demo:" && ls -l $(ROOT)/out/demo
