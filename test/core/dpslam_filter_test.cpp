@@ -21,19 +21,26 @@ std::vector<DriveFrame> DriftingOfficeLoop(std::uint64_t seed, std::size_t count
   return frames;
 }
 
-// The demo office world driven with strongly drifting odometry (3 % scale, 2 deg/m heading bias)
-// and a long-range laser (SICK LMS200): the filter must recover the true trajectory far better than
-// the odometry does (measured: odometry 0.45 m, DP-SLAM 0.019 m). The URG-04LX in the same drive
-// is the next test's.
-TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
+// The first 400 frames (the first two corridors, ~25 m) of the demo office world driven with
+// strongly drifting odometry (3 % scale, 2 deg/m heading bias) and `laser`; *drive receives the
+// drive options (the laser mount).
+std::vector<DriveFrame> StronglyDriftingCorridors(const LaserProfile& laser, DriveOptions* drive) {
   const DemoScenario demo = OfficeLoopDemo();
+  drive->drift.scale_error = 0.03;
+  drive->drift.heading_bias_per_metre = 0.035;
+  drive->seed = 3;
+  drive->laser = laser;
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, *drive);
+  frames.resize(std::min<std::size_t>(frames.size(), 400));
+  return frames;
+}
+
+// Those corridors seen by a long-range laser (SICK LMS200): the filter must recover the true
+// trajectory far better than the odometry does (measured: odometry 0.45 m, DP-SLAM 0.019 m). The
+// URG-04LX in the same drive is the next test's.
+TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
   DriveOptions drive;
-  drive.drift.scale_error = 0.03;
-  drive.drift.heading_bias_per_metre = 0.035;
-  drive.seed = 3;
-  drive.laser = LaserProfile::SickLms200(181);
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(std::min<std::size_t>(frames.size(), 400));  // the first two corridors, ~25 m
+  const std::vector<DriveFrame> frames = StronglyDriftingCorridors(LaserProfile::SickLms200(181), &drive);
 
   DpSlamOptions options;
   options.particles = 8;
@@ -56,20 +63,14 @@ TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
             << " resamplings, " << filter.grid().entry_count() << " grid entries\n";
 }
 
-// The same drifting drive seen by the URG-04LX (5.6 m) in the demo's 15 m corridors: for long
+// The same corridors seen by the URG-04LX (5.6 m) in the demo's 15 m corridors: for long
 // stretches the walls say nothing about the position along the corridor. A climb of the endpoint
 // score alone slides along it; the climb of the posterior (motion_prior) keeps the odometry's
 // position there and corrects the rest, so it must end well below the odometry's error, and below
 // the score-only climb's.
 TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
-  const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
-  drive.drift.scale_error = 0.03;
-  drive.drift.heading_bias_per_metre = 0.035;
-  drive.seed = 3;
-  drive.laser = LaserProfile::HokuyoUrg04lx();
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(std::min<std::size_t>(frames.size(), 400));
+  const std::vector<DriveFrame> frames = StronglyDriftingCorridors(LaserProfile::HokuyoUrg04lx(), &drive);
   const auto run = [&](bool motion_prior) {
     DpSlamOptions options;
     options.particles = 8;
