@@ -67,7 +67,7 @@ dpslam:
     # Draw the particle from the Gaussian around the top (GMapping's improved proposal); the scan's
     # curvature counts proposal_sharpness times in its covariance.
     sample_posterior: true
-    proposal_sharpness: 6.0
+    proposal_sharpness: 20.0
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).
   local_matcher:

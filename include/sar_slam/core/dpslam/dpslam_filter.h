@@ -60,9 +60,9 @@ struct ScanMatcherOptions {
   bool sample_posterior = true;
   /// The scan's curvature is multiplied by this in that Gaussian's covariance: 1 draws from the
   /// tempered posterior the climb maximises; more draws closer to its top across the walls while
-  /// leaving the odometry's spread along them. 6 (the matcher's gain on the default strides, so the
-  /// endpoints count untempered) was the best of 1 and 6 on intel and aces (BENCHMARKS.md).
-  double proposal_sharpness = 6.0;
+  /// leaving the odometry's spread along them. 20 was the best of 1, 6, 20 and no sampling at all
+  /// on intel and aces seeds 1-3 (BENCHMARKS.md).
+  double proposal_sharpness = 20.0;
 
   static const OptionSchema<ScanMatcherOptions>& Schema();
 };
