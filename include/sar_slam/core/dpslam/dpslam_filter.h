@@ -157,15 +157,16 @@ class BasicDpSlamFilter {
     std::vector<LatticeCell> touched;
   };
 
-  // What one particle's scan matching reads of its map this step, cached: the hill climbing
-  // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
-  // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
-  // field at a cell centre (the best Gaussian of the obstacle cells around it, from nine ratios).
   // The motion model's Gaussian around a particle's odometry prediction, in the world frame.
   struct MotionPrior {
     Pose2D mean;
     Eigen::Matrix3d information;
   };
+
+  // What one particle's scan matching reads of its map this step, cached: the hill climbing
+  // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
+  // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
+  // field at a cell centre (the best Gaussian of the obstacle cells around it, from nine ratios).
   // Dense windows over the box around the scan's ends hold them; cells outside go to a hash table.
   class MatchCache {
    public:

@@ -204,7 +204,8 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
       curvature(i, i) = -(at(ei) + at(-ei) - 2.0 * f0) / (h(i) * h(i));
       for (int j = 0; j < i; ++j) {
         const Eigen::Vector3d ej = Eigen::Vector3d::Unit(j) * h(j);
-        curvature(i, j) = curvature(j, i) = -(at(ei + ej) - at(ei - ej) - at(ej - ei) + at(-ei - ej)) / (4.0 * h(i) * h(j));
+        const double mixed = at(ei + ej) - at(ei - ej) - at(ej - ei) + at(-ei - ej);
+        curvature(i, j) = curvature(j, i) = -mixed / (4.0 * h(i) * h(j));
       }
     }
     // A saddle or a ridge of the field adds no information: its negative curvature is clipped.
@@ -320,7 +321,9 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     const typename Grid::View view = grid_.MakeView(p.node);
     const std::size_t k = static_cast<std::size_t>(i);
     Eigen::Matrix3d covariance;
-    if (options_.matcher.enabled) p.pose = Match(view, p.pose, points, mount, priors[k], sample_posterior ? &covariance : nullptr);
+    if (options_.matcher.enabled) {
+      p.pose = Match(view, p.pose, points, mount, priors[k], sample_posterior ? &covariance : nullptr);
+    }
     // The weight is the scan's likelihood at the top; the particle is then drawn around it.
     p.log_weight += Weight(view, p.pose, scan, mount) / options_.weight_gain;
     if (sample_posterior) {
