@@ -1,4 +1,5 @@
 #include "sar_slam/core/dpslam/penetration_model.h"
+#include "sar_slam/core/dpslam/scan_evidence.h"
 
 #include <gtest/gtest.h>
 
@@ -108,14 +109,15 @@ TEST(PenetrationModel, InsertHitAndPassAccumulateDistanceAndStops) {
   const PenetrationModel model(PenetrationModelOptions{});
   Cells cells;
   const auto write = [&](const LatticeCell& c, const CellEvidence& e) { cells[{c.x(), c.y()}] = e; };
-  model.InsertHit(MapLookup{&cells}, write, {0.05, 0.05}, {0.25, 0.05}, 0.1);
+  const auto add = AddThrough(MapLookup{&cells}, write);
+  model.InsertHit(add, {0.05, 0.05}, {0.25, 0.05}, 0.1);
   ASSERT_EQ(cells.size(), 3u);
   EXPECT_FLOAT_EQ(At(cells, 0, 0).distance, 0.05f);
   EXPECT_FLOAT_EQ(At(cells, 1, 0).distance, 0.1f);
   EXPECT_FLOAT_EQ(At(cells, 2, 0).distance, 0.05f);
   EXPECT_FLOAT_EQ(At(cells, 2, 0).stops, 1.0f);
   EXPECT_FLOAT_EQ(At(cells, 1, 0).stops, 0.0f);
-  model.InsertPass(MapLookup{&cells}, write, {0.05, 0.05}, {0.25, 0.05}, 0.1);
+  model.InsertPass(add, {0.05, 0.05}, {0.25, 0.05}, 0.1);
   EXPECT_FLOAT_EQ(At(cells, 2, 0).distance, 0.1f);
   EXPECT_FLOAT_EQ(At(cells, 2, 0).stops, 1.0f);  // a pass adds no stop
 }

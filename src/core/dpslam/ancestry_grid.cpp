@@ -16,10 +16,25 @@ void ReleaseSpare(Entries& entries) {
   if (entries.capacity() > 2 * entries.size() + 4) entries.shrink_to_fit();
 }
 
+// The order of a cell's entries, for std::lower_bound by node id.
+constexpr auto ByNode = [](const auto& e, NodeId id) { return e.node < id; };
+
+template <typename Entries>
+auto LowerBound(Entries& entries, NodeId node) {
+  auto base = entries.begin();
+  std::size_t n = entries.size();
+  if (n == 0) return base;
+  while (n > 1) {
+    const std::size_t half = n / 2;
+    base = base[static_cast<std::ptrdiff_t>(half) - 1].node < node ? base + static_cast<std::ptrdiff_t>(half) : base;
+    n -= half;
+  }
+  return base->node < node ? base + 1 : base;
+}
+
 template <typename Entries>
 auto FindEntry(Entries& entries, NodeId node) {
-  auto it = std::lower_bound(entries.begin(), entries.end(), node,
-                             [](const auto& e, NodeId id) { return e.node < id; });
+  auto it = LowerBound(entries, node);
   return (it != entries.end() && it->node == node) ? it : entries.end();
 }
 
@@ -54,6 +69,21 @@ void CellIncrements::Add(const LatticeCell& cell, const CellEvidence& delta) {
   }
   stripes_[Stripe(cell)].push_back({cell, delta});
   ++size_;
+}
+
+void CellIncrementSums::Reset(const LatticeCell& min, const LatticeCell& max) {
+  for (const CellIncrements::Item& item : items_) {
+    const LatticeCell rel = item.cell - min_;
+    if (rel.x() >= 0 && rel.y() >= 0 && rel.x() < size_.x() && rel.y() < size_.y()) {
+      index_[static_cast<std::size_t>(rel.y()) * size_.x() + rel.x()] = -1;
+    }
+  }
+  items_.clear();
+  far_ = CellTable<std::int32_t>(16);
+  min_ = min;
+  size_ = (max - min + LatticeCell(1, 1)).cwiseMax(0);
+  const std::size_t cells = static_cast<std::size_t>(size_.x()) * static_cast<std::size_t>(size_.y());
+  if (cells > index_.size()) index_.assign(cells, -1);
 }
 
 AncestryGrid::AncestryGrid(double resolution) : resolution_(resolution) {
@@ -121,8 +151,7 @@ std::vector<AncestryGrid::Entry>& AncestryGrid::GrowTo(const LatticeCell& cell) 
 }
 
 bool AncestryGrid::SetEntry(std::vector<Entry>& entries, NodeId node, const CellEvidence& evidence) {
-  auto it = std::lower_bound(entries.begin(), entries.end(), node,
-                             [](const Entry& e, NodeId id) { return e.node < id; });
+  auto it = LowerBound(entries, node);
   if (it != entries.end() && it->node == node) {
     it->evidence = evidence;
     return false;
@@ -157,11 +186,17 @@ void AncestryGrid::Accumulate(const std::vector<View>& views, const std::vector<
       const NodeId leaf = views[k].leaf();
       std::vector<LatticeCell>& listed = nodes_[leaf].cells[s];
       for (const CellIncrements::Item& item : increments[k].stripe(s)) {
-        const CellEvidence next = AddedEvidence(Find(views[k], item.cell), item.delta);
-        if (SetEntry(*CellEntries(item.cell), leaf, next)) {
-          listed.push_back(item.cell);
-          ++added;
+        // One search for the leaf's own entry; only where it has none are its ancestors looked up.
+        std::vector<Entry>& entries = *CellEntries(item.cell);
+        const auto it = LowerBound(entries, leaf);
+        if (it != entries.end() && it->node == leaf) {
+          it->evidence = AddedEvidence(&it->evidence, item.delta);
+          continue;
         }
+        const CellEvidence next = AddedEvidence(Nearest(views[k], entries, /*skip_leaf=*/true), item.delta);
+        entries.insert(it, Entry{leaf, next});
+        listed.push_back(item.cell);
+        ++added;
       }
     }
   }
@@ -182,25 +217,29 @@ AncestryGrid::View AncestryGrid::MakeView(NodeId leaf) const {
 
 const CellEvidence* AncestryGrid::Find(const View& view, const LatticeCell& cell) const {
   const std::vector<Entry>* entries = CellEntries(cell);
-  if (entries == nullptr) return nullptr;
+  return entries == nullptr ? nullptr : Nearest(view, *entries, /*skip_leaf=*/false);
+}
+
+const CellEvidence* AncestryGrid::Nearest(const View& view, const std::vector<Entry>& entries, bool skip_leaf) {
   // A cell observed by few nodes is scanned once for the nearest ancestor; in a busy one (every
   // particle observed it, up to 2P - 1 entries) the particle's ancestors are looked up nearest first
   // by binary search, and the first found is the answer: usually the leaf or its parent, so the cost
   // stays logarithmic in P instead of linear (DP-SLAM's O(P B) step depends on it).
   constexpr std::size_t kScanBelow = 8;
-  if (entries->size() >= kScanBelow) {
-    for (NodeId n : view.ancestors_) {
-      const auto it = FindEntry(*entries, n);
-      if (it != entries->end()) return &it->evidence;
+  const std::size_t first = skip_leaf ? 1 : 0;
+  if (entries.size() >= kScanBelow) {
+    for (std::size_t a = first; a < view.ancestors_.size(); ++a) {
+      const auto it = FindEntry(entries, view.ancestors_[a]);
+      if (it != entries.end()) return &it->evidence;
     }
     return nullptr;
   }
   const CellEvidence* best = nullptr;
   std::int32_t best_distance = std::numeric_limits<std::int32_t>::max();
-  for (const Entry& e : *entries) {
+  for (const Entry& e : entries) {
     if (e.node >= view.distance_.size()) continue;  // a node created after the view
     const std::int32_t d = view.distance_[e.node];
-    if (d >= 0 && d < best_distance) {
+    if (d >= static_cast<std::int32_t>(first) && d < best_distance) {
       best_distance = d;
       best = &e.evidence;
     }
@@ -253,17 +292,22 @@ void AncestryGrid::MoveEntries(NodeId from, NodeId to, bool from_is_newer) {
   for (int s = 0; s < CellIncrements::kStripes; ++s) {
     for (const LatticeCell& cell : src.cells[s]) {
       std::vector<Entry>& entries = *CellEntries(cell);
-      auto from_entry = FindEntry(entries, from);
-      const CellEvidence moved = from_entry->evidence;
-      entries.erase(from_entry);
-      ReleaseSpare(entries);
-      auto to_entry = FindEntry(entries, to);
+      const auto from_entry = FindEntry(entries, from);
+      const auto to_entry = FindEntry(entries, to);
       if (to_entry != entries.end()) {
-        if (from_is_newer) to_entry->evidence = moved;
+        if (from_is_newer) to_entry->evidence = from_entry->evidence;
+        entries.erase(from_entry);
+        ReleaseSpare(entries);
         ++dropped;
         continue;
       }
-      SetEntry(entries, to, moved);
+      // The entry changes owner and slides to its place in the node order.
+      from_entry->node = to;
+      if (to > from) {
+        std::rotate(from_entry, from_entry + 1, std::lower_bound(from_entry + 1, entries.end(), to, ByNode));
+      } else {
+        std::rotate(std::lower_bound(entries.begin(), from_entry, to, ByNode), from_entry, from_entry + 1);
+      }
       dst.cells[s].push_back(cell);
     }
   }

@@ -116,10 +116,10 @@ void HierarchicalDpSlam::AddScan(const LaserScan& scan, const Pose2D& odom_pose,
     // odometry pose (the map frame starts there, as the flat filter's does).
     const NodeId root = grid_.AddRoot();
     const AncestryGrid::View view = grid_.MakeView(root);
-    InsertScanEvidence(
-        observation_, [&](const LatticeCell& c) { return grid_.Find(view, c); },
-        [&](const LatticeCell& c, const CellEvidence& e) { grid_.Write(root, c, e); }, odom_pose, scan, mount, use_,
-        low_options_.resolution);
+    InsertScanEvidence(observation_,
+                       AddThrough([&](const LatticeCell& c) { return grid_.Find(view, c); },
+                                  [&](const LatticeCell& c, const CellEvidence& e) { grid_.Write(root, c, e); }),
+                       odom_pose, scan, mount, use_, low_options_.resolution);
     auto link = std::make_shared<const SegmentLink>(SegmentLink{{StampedPose2D(scan.stamp, odom_pose)}, nullptr});
     std::vector<NodeId> nodes;
     for (int i = 0; i < options_.high_particles; ++i) {
@@ -213,8 +213,8 @@ void HierarchicalDpSlam::CloseSegment() {
     const auto write = [&](const LatticeCell& c, const CellEvidence& e) { grid_.Write(p.node, c, e); };
     Trajectory2D stamped;
     for (std::size_t i = 0; i < poses[k].size(); ++i) {
-      InsertScanEvidence(observation_, lookup, write, poses[k][i], segment_[i + 1].scan, segment_[i + 1].mount, use_,
-                         low_options_.resolution);
+      InsertScanEvidence(observation_, AddThrough(lookup, write), poses[k][i], segment_[i + 1].scan,
+                         segment_[i + 1].mount, use_, low_options_.resolution);
       stamped.emplace_back(segment_[i + 1].scan.stamp, poses[k][i]);
     }
     if (!poses[k].empty()) p.pose = poses[k].back();
@@ -302,8 +302,8 @@ MapData HierarchicalDpSlam::BestMap() const {
   };
   const std::vector<Pose2D> open = OpenSegmentPoses();
   for (std::size_t i = 0; i < open.size(); ++i) {
-    InsertScanEvidence(observation_, lookup, write, best.pose * open[i], segment_[i + 1].scan, segment_[i + 1].mount,
-                       use_, low_options_.resolution);
+    InsertScanEvidence(observation_, AddThrough(lookup, write), best.pose * open[i], segment_[i + 1].scan,
+                       segment_[i + 1].mount, use_, low_options_.resolution);
   }
   if (empty) return map;
   return EvidenceToMap(lookup, lo, hi - lo, low_options_.resolution);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "sar_slam/core/common/binary_io.h"
+#include "sar_slam/core/dpslam/cell_table.h"
 
 #include <Eigen/Core>
 
@@ -81,6 +82,38 @@ class CellIncrements {
   std::vector<Item> stripes_[kStripes];
   std::size_t size_ = 0;
   LatticeCell min_ = LatticeCell::Zero(), max_ = LatticeCell::Zero();
+};
+
+/// Sums one scan's increments cell by cell, for CellIncrements: a dense index over a lattice box
+/// (4 bytes a cell, so that a scan's box stays in the cache) into the list of the cells in the order
+/// they were first touched; cells outside the box go to a hash table. Kept from scan to scan: Reset
+/// forgets the last scan's cells in time proportional to their number, not to the box.
+class CellIncrementSums {
+ public:
+  /// Forgets every sum; the dense index then covers the cells [min, max].
+  void Reset(const LatticeCell& min, const LatticeCell& max);
+  /// Adds `delta` to the sum of `cell`.
+  void Add(const LatticeCell& cell, const CellEvidence& delta) {
+    const LatticeCell rel = cell - min_;
+    std::int32_t& slot = rel.x() >= 0 && rel.y() >= 0 && rel.x() < size_.x() && rel.y() < size_.y()
+                             ? index_[static_cast<std::size_t>(rel.y()) * size_.x() + rel.x()]
+                             : far_.GetOrCompute(cell.x(), cell.y(), [] { return std::int32_t{-1}; });
+    if (slot < 0) {
+      slot = static_cast<std::int32_t>(items_.size());
+      items_.push_back({cell, delta});
+    } else {
+      CellEvidence& sum = items_[static_cast<std::size_t>(slot)].delta;
+      sum = AddedEvidence(&sum, delta);
+    }
+  }
+  /// The sums, in the order their cells were first touched.
+  CellIncrements Build() const { return CellIncrements(items_); }
+
+ private:
+  LatticeCell min_ = LatticeCell::Zero(), size_ = LatticeCell::Zero();
+  std::vector<std::int32_t> index_;  // -1: not touched since the last Reset
+  CellTable<std::int32_t> far_{16};
+  std::vector<CellIncrements::Item> items_;
 };
 
 /// Throws std::invalid_argument unless every view's leaf is a node of `grid` without children and
@@ -203,6 +236,9 @@ class AncestryGrid {
   // Moves every entry of `from` onto `to` (stripes in parallel); `from_is_newer` says whose entry
   // wins when both have one.
   void MoveEntries(NodeId from, NodeId to, bool from_is_newer);
+  // The entry of the nearest ancestor-or-self of view.leaf() among one cell's entries, or nullptr;
+  // with skip_leaf, of the nearest proper ancestor (the caller knows the leaf has none there).
+  static const CellEvidence* Nearest(const View& view, const std::vector<Entry>& entries, bool skip_leaf);
   std::vector<Entry>* CellEntries(const LatticeCell& cell);
   const std::vector<Entry>* CellEntries(const LatticeCell& cell) const;
   std::vector<Entry>& GrowTo(const LatticeCell& cell);

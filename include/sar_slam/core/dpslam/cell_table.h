@@ -115,6 +115,23 @@ class CellWindow {
     return stamps_[i] == generation_ ? &values_[i] : nullptr;
   }
 
+  /// The values of the four cells (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) in that order, when
+  /// all of them lie in the box and have been set since the last Reset: the fast path of a bilinear
+  /// lookup. Returns false (and leaves `out` alone) otherwise.
+  bool FindBlock(int x, int y, Value out[4]) const {
+    if (x < min_x_ || y < min_y_ || x + 1 - min_x_ >= width_ || y + 1 - min_y_ >= height_) return false;
+    const std::size_t i = Index(x, y), j = i + static_cast<std::size_t>(width_);
+    if (stamps_[i] != generation_ || stamps_[i + 1] != generation_ || stamps_[j] != generation_ ||
+        stamps_[j + 1] != generation_) {
+      return false;
+    }
+    out[0] = values_[i];
+    out[1] = values_[i + 1];
+    out[2] = values_[j];
+    out[3] = values_[j + 1];
+    return true;
+  }
+
   /// The value of cell (x, y), which must lie in the box; computes it with `compute()` on the first
   /// request since the last Reset.
   template <typename Compute>

@@ -153,8 +153,7 @@ class BasicDpSlamFilter {
   // Scratch tables of one thread's particle steps, kept from scan to scan (cell_table.h).
   struct Scratch {
     CellWindow<float> ratios, fields;
-    CellWindow<CellEvidence> sums;
-    std::vector<LatticeCell> touched;
+    CellIncrementSums sums;
   };
 
   // The motion model's Gaussian around a particle's odometry prediction, in the world frame.

@@ -83,10 +83,18 @@ template <typename Grid>
 double BasicDpSlamFilter<Grid>::MatchCache::Field(const Eigen::Vector2d& p) {
   const double res = filter_.options_.resolution;
   const double gx = p.x() / res - 0.5, gy = p.y() / res - 0.5;  // cell centres at (i + 0.5) res
-  const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
+  // floor() without a call (the build targets plain x86-64, which has no rounding instruction).
+  const int tx = static_cast<int>(gx), ty = static_cast<int>(gy);
+  const int x0 = tx - (gx < tx ? 1 : 0), y0 = ty - (gy < ty ? 1 : 0);
   const double fx = gx - x0, fy = gy - y0;
-  return (1 - fy) * ((1 - fx) * CentreField(x0, y0) + fx * CentreField(x0 + 1, y0)) +
-         fy * ((1 - fx) * CentreField(x0, y0 + 1) + fx * CentreField(x0 + 1, y0 + 1));
+  float f[4];
+  if (!field_window_.FindBlock(x0, y0, f)) {
+    f[0] = CentreField(x0, y0);
+    f[1] = CentreField(x0 + 1, y0);
+    f[2] = CentreField(x0, y0 + 1);
+    f[3] = CentreField(x0 + 1, y0 + 1);
+  }
+  return (1 - fy) * ((1 - fx) * f[0] + fx * f[1]) + fy * ((1 - fx) * f[2] + fx * f[3]);
 }
 
 template <typename Grid>
@@ -168,19 +176,24 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
   double score = objective(pose);
   double linear = options_.matcher.linear_step, angular = options_.matcher.angular_step;
   int refinements = 0, iterations = 0;
+  int last_move = -1;  // the move just taken: its opposite leads back to a worse pose
   while (refinements <= options_.matcher.refinements && iterations < options_.matcher.max_iterations) {
     const Pose2D moves[6] = {{linear, 0, 0}, {-linear, 0, 0}, {0, linear, 0}, {0, -linear, 0}, {0, 0, angular}, {0, 0, -angular}};
     Pose2D best_pose = pose;
     double best_score = score;
-    for (const Pose2D& m : moves) {
-      const Pose2D candidate(pose.x + m.x, pose.y + m.y, NormalizeAngle(pose.theta + m.theta));
+    int best_move = -1;
+    for (int k = 0; k < 6; ++k) {
+      if (last_move >= 0 && k == (last_move ^ 1)) continue;
+      const Pose2D candidate(pose.x + moves[k].x, pose.y + moves[k].y, NormalizeAngle(pose.theta + moves[k].theta));
       const double s = objective(candidate);
       if (s > best_score) {
         best_score = s;
         best_pose = candidate;
+        best_move = k;
       }
     }
     ++iterations;
+    last_move = best_move;
     if (best_score > score) {
       pose = best_pose;
       score = best_score;
@@ -240,33 +253,23 @@ CellIncrements BasicDpSlamFilter<Grid>::ScanIncrements(const Pose2D& base, const
                                                        const Pose2D& mount) const {
   // What the scan adds does not depend on the map: trace it into per-cell sums (a cell many beams
   // cross is listed once), which the grid then adds to each particle's view. The sums live in a
-  // window around the laser as far as the beams reach (at most 512 cells each way; farther cells,
-  // from a long usable range, go to a hash table).
-  const Pose2D sensor = base * mount;
+  // dense index over the beams' box, at most 512 cells each way from the laser (farther cells, from
+  // a long usable range, go to a hash table).
   const ScanUse use = Use();
-  const double reach = std::max(std::min(static_cast<double>(scan.range_max), use.Usable(scan)), use.no_return_clear_distance);
-  const LatticeCell centre = grid_.WorldToCell(sensor.translation());
-  const int half = std::min(static_cast<int>(std::ceil(reach / options_.resolution)) + 2, 512);
-  Scratch& scratch = ThreadScratch();
-  scratch.sums.Reset(centre.x() - half, centre.y() - half, 2 * half + 1, 2 * half + 1);
-  scratch.touched.clear();
-  CellTable<CellEvidence> far_sums(16);
-  const auto lookup = [&](const LatticeCell& c) {
-    return scratch.sums.Contains(c.x(), c.y()) ? scratch.sums.Find(c.x(), c.y()) : far_sums.Find(c.x(), c.y());
-  };
-  const auto write = [&](const LatticeCell& c, const CellEvidence& e) {
-    const auto fresh = [&] {
-      scratch.touched.push_back(c);
-      return CellEvidence{};
-    };
-    (scratch.sums.Contains(c.x(), c.y()) ? scratch.sums.GetOrCompute(c.x(), c.y(), fresh)
-                                         : far_sums.GetOrCompute(c.x(), c.y(), fresh)) = e;
-  };
-  InsertScanEvidence(observation_, lookup, write, base, scan, mount, use, options_.resolution);
-  std::vector<CellIncrements::Item> items;
-  items.reserve(scratch.touched.size());
-  for (const LatticeCell& c : scratch.touched) items.push_back({c, *lookup(c)});
-  return CellIncrements(items);
+  Eigen::Vector2d lo = (base * mount).translation(), hi = lo;
+  ForEachEvidenceBeam(base, scan, mount, use, [&](const Eigen::Vector2d&, const Eigen::Vector2d& end, bool) {
+    lo = lo.cwiseMin(end);
+    hi = hi.cwiseMax(end);
+  });
+  const LatticeCell centre = grid_.WorldToCell((base * mount).translation());
+  constexpr int kHalf = 512;
+  const LatticeCell min = grid_.WorldToCell(lo).cwiseMax(centre - LatticeCell(kHalf, kHalf));
+  const LatticeCell max = grid_.WorldToCell(hi).cwiseMin(centre + LatticeCell(kHalf, kHalf));
+  CellIncrementSums& sums = ThreadScratch().sums;
+  sums.Reset(min, max);
+  InsertScanEvidence(observation_, [&](const LatticeCell& c, const CellEvidence& d) { sums.Add(c, d); }, base, scan,
+                     mount, use, options_.resolution);
+  return sums.Build();
 }
 
 template <typename Grid>
@@ -352,8 +355,15 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     const double max = *std::max_element(log_weights.begin(), log_weights.end());
     for (Particle& p : particles_) p.log_weight -= max;
   }
-  // 5. Each particle's map takes the scan: the increments are traced in parallel, then added to the
-  //    particles' leaves (in parallel by stripes of cells); the tree is pruned to their ancestries.
+  // 5. The tree is pruned to the particles' ancestries before the scan goes in: a lineage left with
+  //    one child is merged with it while the child is still empty, so the scan updates the lineage's
+  //    own entries in place instead of adding a copy of each one to the child and merging it back.
+  std::vector<NodeId> nodes;
+  for (const Particle& p : particles_) nodes.push_back(p.node);
+  nodes = grid_.Prune(nodes);
+  for (std::size_t i = 0; i < particles_.size(); ++i) particles_[i].node = nodes[i];
+  // 6. Each particle's map takes the scan: the increments are traced in parallel, then added to the
+  //    particles' leaves (in parallel by stripes of cells).
   std::vector<CellIncrements> increments(particles_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < count; ++i) {
@@ -361,14 +371,8 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     increments[static_cast<std::size_t>(i)] = ScanIncrements(p.pose, scan, mount);
   }
   std::vector<typename Grid::View> views;
-  std::vector<NodeId> nodes;
-  for (const Particle& p : particles_) {
-    views.push_back(grid_.MakeView(p.node));
-    nodes.push_back(p.node);
-  }
+  for (const Particle& p : particles_) views.push_back(grid_.MakeView(p.node));
   grid_.Accumulate(views, increments, threads);
-  nodes = grid_.Prune(nodes);
-  for (std::size_t i = 0; i < particles_.size(); ++i) particles_[i].node = nodes[i];
   last_odom_ = odom_pose;
   ++scans_processed_;
 }

@@ -79,17 +79,15 @@ class PenetrationModel {
   double BeamLogLikelihood(const Lookup& lookup, const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
                            double range, double range_max, double resolution) const;
 
-  /// The evidence of each cell a hit beam crosses, after the beam: d += crossing length for every
-  /// cell up to the reading (the last cell: up to the reading), stops += 1 in the cell of the
-  /// reading. `lookup` gives the current evidence; `write(cell, evidence)` stores the new one.
-  template <typename Lookup, typename Write>
-  void InsertHit(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
-                 double resolution) const;
+  /// What a hit beam adds to the cells it crosses, by `add(cell, delta)` (const LatticeCell&, const
+  /// CellEvidence&), once per cell in order: delta.distance is the crossing length (the last cell: up
+  /// to the reading), delta.stops is 1 in the cell of the reading and 0 elsewhere.
+  template <typename Add>
+  void InsertHit(const Add& add, const Eigen::Vector2d& origin, const Eigen::Vector2d& end, double resolution) const;
 
   /// The same for a beam that returned nothing within `clear_distance`: distance only, no stop.
-  template <typename Lookup, typename Write>
-  void InsertPass(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
-                  double resolution) const;
+  template <typename Add>
+  void InsertPass(const Add& add, const Eigen::Vector2d& origin, const Eigen::Vector2d& end, double resolution) const;
 
  private:
   PenetrationModelOptions options_;
@@ -168,35 +166,26 @@ double PenetrationModel::BeamLogLikelihood(const Lookup& lookup, const Eigen::Ve
   return std::log((1.0 - options_.unexplained_fraction) * density + options_.unexplained_fraction * uniform);
 }
 
-template <typename Lookup, typename Write>
-void PenetrationModel::InsertHit(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
-                                 const Eigen::Vector2d& end, double resolution) const {
+template <typename Add>
+void PenetrationModel::InsertHit(const Add& add, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
+                                 double resolution) const {
+  // Each cell is added when the next one comes, so that the last one (the reading's) gets the stop.
   bool any = false;
-  LatticeCell last;
+  RayCell previous{LatticeCell::Zero(), 0.0, 0.0};
   ForEachRayCell(origin, end, resolution, [&](const RayCell& rc) {
-    const CellEvidence* now = lookup(rc.cell);
-    CellEvidence next = now != nullptr ? *now : CellEvidence{};
-    next.distance += static_cast<float>(rc.length);
-    write(rc.cell, next);
-    last = rc.cell;
+    if (any) add(previous.cell, CellEvidence{static_cast<float>(previous.length), 0.0f});
+    previous = rc;
     any = true;
     return true;
   });
-  if (!any) return;
-  // The beam stopped in the cell of the reading.
-  CellEvidence stopped = *lookup(last);
-  stopped.stops += 1.0f;
-  write(last, stopped);
+  if (any) add(previous.cell, CellEvidence{static_cast<float>(previous.length), 1.0f});
 }
 
-template <typename Lookup, typename Write>
-void PenetrationModel::InsertPass(const Lookup& lookup, const Write& write, const Eigen::Vector2d& origin,
-                                  const Eigen::Vector2d& end, double resolution) const {
+template <typename Add>
+void PenetrationModel::InsertPass(const Add& add, const Eigen::Vector2d& origin, const Eigen::Vector2d& end,
+                                  double resolution) const {
   ForEachRayCell(origin, end, resolution, [&](const RayCell& rc) {
-    const CellEvidence* now = lookup(rc.cell);
-    CellEvidence next = now != nullptr ? *now : CellEvidence{};
-    next.distance += static_cast<float>(rc.length);
-    write(rc.cell, next);
+    add(rc.cell, CellEvidence{static_cast<float>(rc.length), 0.0f});
     return true;
   });
 }

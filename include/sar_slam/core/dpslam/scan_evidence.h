@@ -46,11 +46,12 @@ double ScanLogLikelihood(const PenetrationModel& model, const Lookup& lookup, co
   return log_likelihood;
 }
 
-/// Adds every beam of `scan` to the evidence: usable hits with their stop, longer hits and no-return
-/// beams as distance only (see ScanUse).
-template <typename Lookup, typename Write>
-void InsertScanEvidence(const PenetrationModel& model, const Lookup& lookup, const Write& write, const Pose2D& base,
-                        const LaserScan& scan, const Pose2D& mount, const ScanUse& use, double resolution) {
+/// Calls `visit(origin, end, stops)` for every beam of `scan` that adds evidence, in beam order:
+/// usable hits end at the reading with their stop (stops true); longer hits and no-return beams end
+/// where they stop clearing free space (see ScanUse), without one.
+template <typename Visit>
+void ForEachEvidenceBeam(const Pose2D& base, const LaserScan& scan, const Pose2D& mount, const ScanUse& use,
+                         const Visit& visit) {
   const Pose2D sensor = base * mount;
   const double usable = use.Usable(scan);
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -59,12 +60,35 @@ void InsertScanEvidence(const PenetrationModel& model, const Lookup& lookup, con
     const double angle = sensor.theta + scan.BeamAngle(i);
     const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
     if (kind == BeamKind::kHit && r <= usable) {
-      model.InsertHit(lookup, write, sensor.translation(), sensor.translation() + r * dir, resolution);
+      visit(sensor.translation(), Eigen::Vector2d(sensor.translation() + r * dir), true);
     } else if (kind == BeamKind::kHit || kind == BeamKind::kNoReturn) {
       const double clear = std::min(kind == BeamKind::kHit ? usable : use.no_return_clear_distance, usable);
-      if (clear > 0.0) model.InsertPass(lookup, write, sensor.translation(), sensor.translation() + clear * dir, resolution);
+      if (clear > 0.0) visit(sensor.translation(), Eigen::Vector2d(sensor.translation() + clear * dir), false);
     }
   }
+}
+
+/// Adds every beam of `scan` to the evidence through `add(cell, delta)` (PenetrationModel::InsertHit):
+/// usable hits with their stop, longer hits and no-return beams as distance only (see ScanUse).
+template <typename Add>
+void InsertScanEvidence(const PenetrationModel& model, const Add& add, const Pose2D& base, const LaserScan& scan,
+                        const Pose2D& mount, const ScanUse& use, double resolution) {
+  ForEachEvidenceBeam(base, scan, mount, use, [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to, bool stops) {
+    if (stops) {
+      model.InsertHit(add, from, to, resolution);
+    } else {
+      model.InsertPass(add, from, to, resolution);
+    }
+  });
+}
+
+/// An `add` for InsertScanEvidence that reads a cell through `lookup(cell)` (const CellEvidence*,
+/// nullptr: nothing yet) and stores the sum with `write(cell, evidence)`.
+template <typename Lookup, typename Write>
+auto AddThrough(Lookup lookup, Write write) {
+  return [lookup, write](const LatticeCell& cell, const CellEvidence& delta) {
+    write(cell, AddedEvidence(lookup(cell), delta));
+  };
 }
 
 /// A cell whose beams stop in it at least this often (stops per crossing) is an obstacle, for the
