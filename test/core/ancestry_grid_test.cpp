@@ -199,6 +199,95 @@ TEST(AncestryGrid, AccumulateAddsToEachViewAndDoesNotDependOnTheThreadCount) {
   }
 }
 
+// The filter prunes between resampling and insertion, so that a lineage left with one child takes
+// the scan in place. That must see what pruning after the insertion sees, particle for particle.
+TEST(AncestryGrid, PruningBeforeTheInsertionSeesWhatPruningAfterItSees) {
+  constexpr int kParticles = 7;
+  std::mt19937 prng(11);
+  AncestryGrid before(0.05), after(0.05);
+  std::vector<NodeId> ids_before, ids_after;
+  const NodeId root_before = before.AddRoot(), root_after = after.AddRoot();
+  for (int i = 0; i < kParticles; ++i) {
+    ids_before.push_back(before.AddChild(root_before));
+    ids_after.push_back(after.AddChild(root_after));
+  }
+  ids_before = before.Prune(ids_before);
+  ids_after = after.Prune(ids_after);
+  std::uniform_int_distribution<int> pick(0, kParticles - 1), coord(-20, 20), cells_per_step(0, 40);
+  std::uniform_real_distribution<float> value(0.0f, 1.0f);
+  std::size_t merged_in_place = 0;
+  for (int step = 0; step < 60; ++step) {
+    std::vector<CellIncrements> increments(kParticles);
+    std::vector<NodeId> next_before, next_after;
+    for (int i = 0; i < kParticles; ++i) {
+      const int parent = step % 3 != 2 ? pick(prng) : i;  // two steps in three resample
+      next_before.push_back(step % 3 != 2 ? before.AddChild(ids_before[parent]) : ids_before[i]);
+      next_after.push_back(step % 3 != 2 ? after.AddChild(ids_after[parent]) : ids_after[i]);
+      std::map<std::pair<int, int>, CellEvidence> added;
+      for (int k = cells_per_step(prng); k > 0; --k) added[{coord(prng), coord(prng)}] = {value(prng), value(prng)};
+      for (const auto& [cell, delta] : added) increments[i].Add(LatticeCell(cell.first, cell.second), delta);
+    }
+    // Prune first, then the scan (the filter's order) ...
+    const std::vector<NodeId> drawn = next_before;
+    next_before = before.Prune(next_before);
+    for (int i = 0; i < kParticles; ++i) merged_in_place += next_before[i] != drawn[i] ? 1 : 0;
+    std::vector<AncestryGrid::View> views_before, views_after;
+    for (NodeId n : next_before) views_before.push_back(before.MakeView(n));
+    before.Accumulate(views_before, increments, 2);
+    ids_before = next_before;
+    // ... against the scan first, then Prune.
+    for (NodeId n : next_after) views_after.push_back(after.MakeView(n));
+    after.Accumulate(views_after, increments, 2);
+    ids_after = after.Prune(next_after);
+    ASSERT_EQ(before.CheckInvariants(), "") << "step " << step;
+    ASSERT_EQ(before.node_count(), after.node_count()) << "step " << step;
+    ASSERT_EQ(before.entry_count(), after.entry_count()) << "step " << step;
+    for (int i = 0; i < kParticles; ++i) {
+      const auto view_before = before.MakeView(ids_before[i]), view_after = after.MakeView(ids_after[i]);
+      for (int x = -20; x <= 20; ++x) {
+        for (int y = -20; y <= 20; ++y) {
+          const CellEvidence* a = before.Find(view_before, {x, y});
+          const CellEvidence* b = after.Find(view_after, {x, y});
+          ASSERT_EQ(a == nullptr, b == nullptr) << "particle " << i << ", step " << step;
+          if (a != nullptr) {
+            ASSERT_EQ(*a, *b) << "particle " << i << ", step " << step;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(merged_in_place, 0u);  // the case the order is for happened
+}
+
+TEST(CellIncrementSums, SumsEachCellOnceInFirstTouchOrderInsideAndOutsideTheBox) {
+  CellIncrementSums sums;
+  for (int scan = 0; scan < 2; ++scan) {  // the second scan must not see the first one's sums
+    sums.Reset(LatticeCell(0, 0), LatticeCell(9, 4));
+    sums.Add(LatticeCell(3, 2), {0.5f, 0.0f});
+    sums.Add(LatticeCell(20, -7), {0.25f, 0.0f});  // outside the box
+    sums.Add(LatticeCell(9, 4), {0.1f, 1.0f});     // the box's far corner
+    sums.Add(LatticeCell(3, 2), {0.25f, 1.0f});
+    sums.Add(LatticeCell(20, -7), {0.5f, 0.0f});
+    const CellIncrements built = sums.Build();
+    ASSERT_EQ(built.size(), 3u) << "scan " << scan;
+    std::map<std::pair<int, int>, CellEvidence> got;
+    for (int s = 0; s < CellIncrements::kStripes; ++s) {
+      for (const auto& item : built.stripe(s)) got[{item.cell.x(), item.cell.y()}] = item.delta;
+    }
+    EXPECT_EQ(got.at({3, 2}), (CellEvidence{0.75f, 1.0f}));
+    EXPECT_EQ(got.at({20, -7}), (CellEvidence{0.75f, 0.0f}));
+    EXPECT_EQ(got.at({9, 4}), (CellEvidence{0.1f, 1.0f}));
+    EXPECT_EQ(built.min(), LatticeCell(3, -7));
+    EXPECT_EQ(built.max(), LatticeCell(20, 4));
+  }
+  // A smaller box after a larger one reuses the index: nothing of the old cells survives.
+  sums.Reset(LatticeCell(2, 2), LatticeCell(4, 3));
+  sums.Add(LatticeCell(3, 2), {1.0f, 0.0f});
+  const CellIncrements built = sums.Build();
+  ASSERT_EQ(built.size(), 1u);
+  EXPECT_EQ(built.stripe(CellIncrements::Stripe(LatticeCell(3, 2)))[0].delta, (CellEvidence{1.0f, 0.0f}));
+}
+
 // A saved and loaded grid is the same grid: every particle sees the same evidence everywhere, and
 // it goes on identically (the same node ids are handed out next).
 TEST(AncestryGrid, SaveAndLoadKeepTreeGridAndIds) {
