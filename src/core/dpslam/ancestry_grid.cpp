@@ -73,13 +73,10 @@ void CellIncrements::Add(const LatticeCell& cell, const CellEvidence& delta) {
 
 void CellIncrementSums::Reset(const LatticeCell& min, const LatticeCell& max) {
   for (const CellIncrements::Item& item : items_) {
-    const LatticeCell rel = item.cell - min_;
-    if (rel.x() >= 0 && rel.y() >= 0 && rel.x() < size_.x() && rel.y() < size_.y()) {
-      index_[static_cast<std::size_t>(rel.y()) * size_.x() + rel.x()] = -1;
-    }
+    if (std::int32_t* slot = DenseSlot(item.cell)) *slot = -1;
   }
   items_.clear();
-  far_ = CellTable<std::int32_t>(16);
+  if (far_.size() > 0) far_ = CellTable<std::int32_t>(16);
   min_ = min;
   size_ = (max - min + LatticeCell(1, 1)).cwiseMax(0);
   const std::size_t cells = static_cast<std::size_t>(size_.x()) * static_cast<std::size_t>(size_.y());

@@ -94,10 +94,8 @@ class CellIncrementSums {
   void Reset(const LatticeCell& min, const LatticeCell& max);
   /// Adds `delta` to the sum of `cell`.
   void Add(const LatticeCell& cell, const CellEvidence& delta) {
-    const LatticeCell rel = cell - min_;
-    std::int32_t& slot = rel.x() >= 0 && rel.y() >= 0 && rel.x() < size_.x() && rel.y() < size_.y()
-                             ? index_[static_cast<std::size_t>(rel.y()) * size_.x() + rel.x()]
-                             : far_.GetOrCompute(cell.x(), cell.y(), [] { return std::int32_t{-1}; });
+    std::int32_t* dense = DenseSlot(cell);
+    std::int32_t& slot = dense != nullptr ? *dense : far_.GetOrCompute(cell.x(), cell.y(), [] { return std::int32_t{-1}; });
     if (slot < 0) {
       slot = static_cast<std::int32_t>(items_.size());
       items_.push_back({cell, delta});
@@ -110,6 +108,13 @@ class CellIncrementSums {
   CellIncrements Build() const { return CellIncrements(items_); }
 
  private:
+  // The dense index's slot of `cell`, or nullptr outside the box.
+  std::int32_t* DenseSlot(const LatticeCell& cell) {
+    const LatticeCell rel = cell - min_;
+    if (rel.x() < 0 || rel.y() < 0 || rel.x() >= size_.x() || rel.y() >= size_.y()) return nullptr;
+    return &index_[static_cast<std::size_t>(rel.y()) * size_.x() + rel.x()];
+  }
+
   LatticeCell min_ = LatticeCell::Zero(), size_ = LatticeCell::Zero();
   std::vector<std::int32_t> index_;  // -1: not touched since the last Reset
   CellTable<std::int32_t> far_{16};

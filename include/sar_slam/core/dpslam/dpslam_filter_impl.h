@@ -256,12 +256,13 @@ CellIncrements BasicDpSlamFilter<Grid>::ScanIncrements(const Pose2D& base, const
   // dense index over the beams' box, at most 512 cells each way from the laser (farther cells, from
   // a long usable range, go to a hash table).
   const ScanUse use = Use();
-  Eigen::Vector2d lo = (base * mount).translation(), hi = lo;
+  const Eigen::Vector2d laser = (base * mount).translation();
+  Eigen::Vector2d lo = laser, hi = lo;
   ForEachEvidenceBeam(base, scan, mount, use, [&](const Eigen::Vector2d&, const Eigen::Vector2d& end, bool) {
     lo = lo.cwiseMin(end);
     hi = hi.cwiseMax(end);
   });
-  const LatticeCell centre = grid_.WorldToCell((base * mount).translation());
+  const LatticeCell centre = grid_.WorldToCell(laser);
   constexpr int kHalf = 512;
   const LatticeCell min = grid_.WorldToCell(lo).cwiseMax(centre - LatticeCell(kHalf, kHalf));
   const LatticeCell max = grid_.WorldToCell(hi).cwiseMin(centre + LatticeCell(kHalf, kHalf));
