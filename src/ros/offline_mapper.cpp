@@ -99,6 +99,7 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"map_agreement\": " << r.map_agreement << ",\n"
       << "  \"map_agreement_endpoints\": " << r.agreement_endpoints << ",\n"
       << "  \"submaps\": " << r.submaps << ",\n"
+      << "  \"resamplings\": " << r.resamplings << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -185,6 +186,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       dpslam->FinishSubmaps();
       core::WriteSubmaps(options.out_dir, dpslam->submaps());
       report.submaps = dpslam->submaps().size();
+      report.resamplings = dpslam->filter().resamplings();
     }
 
     std::vector<Eigen::Vector2d> endpoints;
