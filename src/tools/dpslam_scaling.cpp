@@ -2,12 +2,15 @@
 // of a bag, for several particle counts. See core/eval/dpslam_scaling.h and bench/dpslam_scaling.sh.
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/eval/dpslam_scaling.h"
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/ros/bag_scan_reader.h"
 
 #include <ros/time.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,25 +24,13 @@ const char kUsage[] =
     "  (ancestry, map_copy) for each particle count (default 10,30,100,300); options from the\n"
     "  config's dpslam section (default: the filter's defaults), its particle count replaced.\n";
 
-bool ParseCount(const std::string& text, unsigned long long* out) {
-  try {
-    std::size_t used = 0;
-    const unsigned long long v = std::stoull(text, &used);
-    if (used != text.size() || text.empty() || text.front() == '-') return false;
-    *out = v;
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   ros::Time::init();  // rosbag and tf2 use ros::Time; no roscore is contacted
   namespace core = sar_slam::core;
   sar_slam::ros_bridge::BagScanOptions bag_options;
-  unsigned long long scans = 200, seed = 0;
+  std::uint64_t scans = 200, seed = 0;
   std::vector<int> particle_counts = {10, 30, 100, 300};
   std::string config;
   for (int i = 1; i < argc; ++i) {
@@ -65,8 +56,8 @@ int main(int argc, char** argv) {
     } else if (arg == "--config") {
       config = value;
     } else if (arg == "--scans" || arg == "--seed") {
-      unsigned long long v = 0;
-      if (!ParseCount(value, &v) || (arg == "--scans" && v == 0)) {
+      std::uint64_t v = 0;
+      if (!core::ParseCountArgument(value, arg == "--scans" ? 1 : 0, std::numeric_limits<std::uint64_t>::max(), &v)) {
         std::cerr << "dpslam_scaling: " << arg << " must be a " << (arg == "--scans" ? "positive" : "non-negative")
                   << " integer (got '" << value << "')\n";
         return 2;
@@ -77,8 +68,8 @@ int main(int argc, char** argv) {
       std::stringstream list(value);
       std::string item;
       while (std::getline(list, item, ',')) {
-        unsigned long long p = 0;
-        if (!ParseCount(item, &p) || p == 0 || p > 100000) {
+        std::uint64_t p = 0;
+        if (!core::ParseCountArgument(item, 1, 100000, &p)) {
           std::cerr << "dpslam_scaling: --particles takes a comma-separated list of counts 1..100000 (got '"
                     << value << "')\n";
           return 2;
@@ -128,7 +119,7 @@ int main(int argc, char** argv) {
   std::printf("dpslam_scaling: %zu scans used of %zu read from %s", inputs.size(), reader.counts().scans_read,
               bag_options.bag.c_str());
   for (const auto& [reason, count] : reader.counts().dropped) std::printf(", %zu dropped (%s)", count, reason.c_str());
-  std::printf("; seed %llu\n%s\n", seed, core::ScalingTableHeader().c_str());
+  std::printf("; seed %llu\n%s\n", static_cast<unsigned long long>(seed), core::ScalingTableHeader().c_str());
   std::fflush(stdout);
 
   bool all_identical = true;

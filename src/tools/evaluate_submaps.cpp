@@ -3,6 +3,7 @@
 // last line is `RESULT within=<k>/<n> frac=<f>` (defaults: within 0.05 m and 1 deg).
 #include "sar_slam/core/dpslam/submap_io.h"
 #include "sar_slam/core/eval/submap_error.h"
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/io/tum.h"
 
 #include <iostream>
@@ -13,16 +14,6 @@ namespace {
 
 const char kUsage[] = "usage: evaluate_submaps REF.tum SUBMAPS.json [--max-dt SECONDS] [--tolerance METRES DEGREES]\n";
 
-bool ParsePositive(const std::string& text, double* value) {
-  try {
-    std::size_t used = 0;
-    *value = std::stod(text, &used);
-    return used == text.size() && *value > 0.0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,13 +22,14 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--max-dt") {
-      if (i + 1 >= argc || !ParsePositive(argv[i + 1], &max_dt)) {
+      if (i + 1 >= argc || !sar_slam::core::ParsePositiveArgument(argv[i + 1], &max_dt)) {
         std::cerr << "evaluate_submaps: --max-dt needs a positive number\n" << kUsage;
         return 2;
       }
       ++i;
     } else if (arg == "--tolerance") {
-      if (i + 2 >= argc || !ParsePositive(argv[i + 1], &metres) || !ParsePositive(argv[i + 2], &degrees)) {
+      if (i + 2 >= argc || !sar_slam::core::ParsePositiveArgument(argv[i + 1], &metres) ||
+          !sar_slam::core::ParsePositiveArgument(argv[i + 2], &degrees)) {
         std::cerr << "evaluate_submaps: --tolerance needs two positive numbers (metres, degrees)\n" << kUsage;
         return 2;
       }

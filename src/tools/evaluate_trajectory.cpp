@@ -2,6 +2,7 @@
 // against a reference (core/eval/trajectory_error.h). The last line is
 // `RESULT ate=<m> rel=<m> far=<m> matched=<n>/<total>`.
 #include "sar_slam/core/eval/trajectory_error.h"
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/io/tum.h"
 
 #include <iostream>
@@ -11,16 +12,6 @@ namespace {
 
 const char kUsage[] = "usage: evaluate_trajectory REF.tum EST.tum [--max-dt SECONDS] [--far METRES]\n";
 
-bool ParsePositive(const std::string& text, double* value) {
-  try {
-    std::size_t used = 0;
-    *value = std::stod(text, &used);
-    return used == text.size() && *value > 0.0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,7 +20,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--max-dt" || arg == "--far") {
-      if (i + 1 >= argc || !ParsePositive(argv[i + 1], arg == "--far" ? &far : &max_dt)) {
+      if (i + 1 >= argc || !sar_slam::core::ParsePositiveArgument(argv[i + 1], arg == "--far" ? &far : &max_dt)) {
         std::cerr << "evaluate_trajectory: " << arg << " needs a positive number\n" << kUsage;
         return 2;
       }

@@ -5,12 +5,15 @@
 // map of the first half of the log. Writes DIR/loop_check.png (first-half map, trajectory, measured
 // endpoints in orange); the last line is `RESULT mean_endpoint_distance=<m> scans=<n> endpoints=<n>`.
 #include "sar_slam/core/eval/loop_check.h"
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/io/tum.h"
 #include "sar_slam/ros/offline_mapper.h"
 
 #include <ros/time.h>
 
+#include <cstdint>
 #include <iostream>
+#include <limits>
 #include <string>
 
 namespace {
@@ -20,28 +23,6 @@ const char kUsage[] =
     "                  [--max-range M (15)] [--scan-topic TOPIC] [--odom-frame F] [--base-frame F]\n"
     "--config configures the mapping pipeline. The first-half map is a 0.05 m log-odds grid with the\n"
     "defaults of core/grid/grid_options.h, using hits up to --max-range metres (0 = the scan's range_max).\n";
-
-bool ParseRange(const std::string& text, double* value) {
-  try {
-    std::size_t used = 0;
-    *value = std::stod(text, &used);
-    return used == text.size() && *value >= 0.0 && *value <= 1000.0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-bool ParseCount(const std::string& text, std::uint64_t* value) {
-  try {
-    std::size_t used = 0;
-    const unsigned long long v = std::stoull(text, &used);
-    if (used != text.size() || text.front() == '-') return false;
-    *value = v;
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
 
 }  // namespace
 
@@ -78,14 +59,16 @@ int main(int argc, char** argv) {
     } else if (arg == "--base-frame") {
       options.base_frame = value;
     } else if (arg == "--max-range") {
-      if (!ParseRange(value, &check.grid.max_usable_range)) {
+      if (!core::ParseRealArgument(value, 0.0, 1000.0, &check.grid.max_usable_range)) {
         std::cerr << "loop_check: --max-range must be a number of metres in [0, 1000] (got '" << value << "')\n";
         return 2;
       }
     } else if (arg == "--seed" || arg == "--last") {
-      if (!ParseCount(value, &number) || (arg == "--last" && (number == 0 || number > 100000))) {
-        std::cerr << "loop_check: " << arg << " must be a " << (arg == "--last" ? "positive" : "non-negative")
-                  << " integer (got '" << value << "')\n";
+      const bool last = arg == "--last";
+      if (!core::ParseCountArgument(value, last ? 1 : 0, last ? 100000 : std::numeric_limits<std::uint64_t>::max(),
+                                    &number)) {
+        std::cerr << "loop_check: " << arg << " must be " << (last ? "an integer in [1, 100000]" : "a non-negative integer")
+                  << " (got '" << value << "')\n";
         return 2;
       }
       if (arg == "--seed") options.seed = number;

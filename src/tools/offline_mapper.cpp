@@ -1,11 +1,14 @@
 // offline_mapper: maps a bag without a roscore. See include/sar_slam/ros/offline_mapper.h.
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/mapping/pipeline_factory.h"
 #include "sar_slam/ros/offline_mapper.h"
 
 #include <ros/time.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <string>
 
 namespace {
@@ -14,18 +17,6 @@ const char kUsage[] =
     "usage: offline_mapper --bag BAG --pipeline NAME --out DIR [--config YAML] [--seed N]\n"
     "                      [--scan-topic TOPIC] [--odom-frame F] [--base-frame F] [--no-progress]\n"
     "       offline_mapper --describe NAME   (print a pipeline's options and defaults)\n";
-
-bool ParseSeed(const std::string& text, std::uint64_t* seed) {
-  try {
-    std::size_t used = 0;
-    const unsigned long long v = std::stoull(text, &used);
-    if (used != text.size() || text.front() == '-') return false;
-    *seed = v;
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
 
 }  // namespace
 
@@ -51,7 +42,7 @@ int main(int argc, char** argv) {
       options.config = value("--config");
     } else if (arg == "--seed") {
       const std::string text = value("--seed");
-      if (!ParseSeed(text, &options.seed)) {
+      if (!sar_slam::core::ParseCountArgument(text, 0, std::numeric_limits<std::uint64_t>::max(), &options.seed)) {
         std::cerr << "offline_mapper: --seed must be a non-negative integer (got '" << text << "')\n";
         return 2;
       }

@@ -4,11 +4,12 @@
 // loopback TCP port, with injectable faults. Arguments ROS adds when it is started from a launch
 // file (__name:=..., __log:=...) are ignored.
 #include "sar_slam/core/drivers/scip_emulator.h"
+#include "sar_slam/core/io/text_fields.h"
 
 #include <atomic>
 #include <csignal>
-#include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -40,12 +41,6 @@ int UsageError(const std::string& message) {
   return 2;
 }
 
-bool ParseNumber(const std::string& text, double* out) {
-  std::istringstream in(text);
-  in >> *out;
-  return !in.fail() && in.eof() && std::isfinite(*out) && *out >= 0.0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,7 +58,8 @@ int main(int argc, char** argv) {
     if (i + 1 >= argc) return UsageError(arg + " needs a value (or is unknown)");
     const std::string value = argv[++i];
     double number = 0.0;
-    const bool numeric = ParseNumber(value, &number);
+    const bool numeric =
+        sar_slam::core::ParseRealArgument(value, 0.0, std::numeric_limits<double>::max(), &number);
     if (arg == "--pty") {
       link.pty_link = value;
     } else if (arg == "--faults") {

@@ -49,6 +49,29 @@ FieldParse ParseInteger(std::string_view field, std::int64_t* value) {
   return FieldParse::kOk;
 }
 
+bool ParseRealArgument(std::string_view text, double min, double max, double* value) {
+  double parsed = 0.0;
+  if (ParseReal(text, &parsed) != FieldParse::kOk || parsed < min || parsed > max) return false;
+  *value = parsed;
+  return true;
+}
+
+bool ParsePositiveArgument(std::string_view text, double* value) {
+  double parsed = 0.0;
+  if (ParseReal(text, &parsed) != FieldParse::kOk || !(parsed > 0.0)) return false;
+  *value = parsed;
+  return true;
+}
+
+bool ParseCountArgument(std::string_view text, std::uint64_t min, std::uint64_t max, std::uint64_t* value) {
+  std::uint64_t parsed = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, parsed);
+  if (error != std::errc() || stop != end || parsed < min || parsed > max) return false;
+  *value = parsed;
+  return true;
+}
+
 std::string QuoteField(std::string_view field) {
   constexpr std::size_t kMaxShown = 24;
   if (field.size() <= kMaxShown) return "'" + std::string(field) + "'";

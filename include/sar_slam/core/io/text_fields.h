@@ -29,6 +29,16 @@ FieldParse ParseReal(std::string_view field, double* value);
 /// Parses the whole of `field` as a decimal integer (no sign '+', no fraction, no exponent).
 FieldParse ParseInteger(std::string_view field, std::int64_t* value);
 
+/// One command-line value, parsed like a log field (the whole text, no spaces, finite): a real in
+/// [min, max]. @return false when it is not one; `value` is then left as it was.
+bool ParseRealArgument(std::string_view text, double min, double max, double* value);
+
+/// ... a real greater than zero (a tolerance, a time step, a distance).
+bool ParsePositiveArgument(std::string_view text, double* value);
+
+/// ... an unsigned decimal integer in [min, max] (a seed, a count; no sign, no fraction).
+bool ParseCountArgument(std::string_view text, std::uint64_t min, std::uint64_t max, std::uint64_t* value);
+
 /// A field quoted for an error message, shortened to 24 characters: 'abc', '1.5x', '0123456789...'.
 std::string QuoteField(std::string_view field);
 
