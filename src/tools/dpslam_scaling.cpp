@@ -125,7 +125,8 @@ int main(int argc, char** argv) {
   bool all_identical = true;
   for (const int p : particle_counts) {
     // Interleaved per particle count, so load from other processes hits both stores alike.
-    const core::ScalingRun shared = core::MeasureScaling(core::MapStore::kAncestryGrid, p, options.value(), seed, inputs);
+    const core::ScalingRun shared =
+        core::MeasureScaling(core::MapStore::kAncestryGrid, p, options.value(), seed, inputs);
     std::printf("%s\n", core::FormatScalingRow(shared).c_str());
     std::fflush(stdout);
     const core::ScalingRun copies = core::MeasureScaling(core::MapStore::kMapCopy, p, options.value(), seed, inputs);

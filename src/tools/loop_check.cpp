@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
       const bool last = arg == "--last";
       if (!core::ParseCountArgument(value, last ? 1 : 0, last ? 100000 : std::numeric_limits<std::uint64_t>::max(),
                                     &number)) {
-        std::cerr << "loop_check: " << arg << " must be " << (last ? "an integer in [1, 100000]" : "a non-negative integer")
-                  << " (got '" << value << "')\n";
+        std::cerr << "loop_check: " << arg << " must be "
+                  << (last ? "an integer in [1, 100000]" : "a non-negative integer") << " (got '" << value << "')\n";
         return 2;
       }
       if (arg == "--seed") options.seed = number;

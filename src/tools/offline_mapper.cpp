@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto& r = result.value();
-  std::printf("offline_mapper: %s pipeline, %zu of %zu scans used", options.pipeline.c_str(), r.scans_used, r.scans_read);
+  std::printf("offline_mapper: %s pipeline, %zu of %zu scans used", options.pipeline.c_str(), r.scans_used,
+              r.scans_read);
   for (const auto& [reason, count] : r.dropped) std::printf(", %zu dropped (%s)", count, reason.c_str());
   std::printf("\noffline_mapper: %.2f s wall, %.2f s CPU, %.1f MB peak, map agreement %.4f; outputs in %s\n",
               r.wall_seconds, r.cpu_seconds, r.peak_memory_mb, r.map_agreement, options.out_dir.c_str());

@@ -44,8 +44,11 @@ int main(int argc, char** argv) {
       no_stereo = true;
       continue;
     }
-    static const char* const kValued[] = {"--scene", "--seed", "--route", "--out", "--duration", "--robot", "--laser", "--format"};
-    if (std::find(std::begin(kValued), std::end(kValued), key) == std::end(kValued)) return Fail("unknown argument '" + key + "'");
+    static const char* const kValued[] = {"--scene",    "--seed",  "--route", "--out",
+                                          "--duration", "--robot", "--laser", "--format"};
+    if (std::find(std::begin(kValued), std::end(kValued), key) == std::end(kValued)) {
+      return Fail("unknown argument '" + key + "'");
+    }
     if (i + 1 >= argc) return Fail(key + " needs a value");
     args[key] = argv[++i];
   }

@@ -3,6 +3,7 @@
 // writes DIR/left.yaml and DIR/right.yaml (ROS camera_info, for stereo_driver's
 // *_camera_info_url). Last line: RESULT rms=<px> baseline=<m> pairs=<used>/<given>.
 #include "sar_slam/core/calib/stereo_calibration.h"
+#include "sar_slam/core/io/text_fields.h"
 
 #include <filesystem>
 #include <fstream>
@@ -49,11 +50,14 @@ int main(int argc, char** argv) {
       int w = 0, h = 0;
       char x = 0;
       std::istringstream in(value);
-      if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2 || !in.eof()) return UsageError("--board must be WxH, like 9x6");
+      if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2 || !in.eof()) {
+        return UsageError("--board must be WxH, like 9x6");
+      }
       input.board = cv::Size(w, h);
     } else if (arg == "--square") {
-      std::istringstream in(value);
-      if (!(in >> input.square) || !in.eof() || !(input.square > 0.0)) return UsageError("--square must be a positive length in metres");
+      if (!sar_slam::core::ParsePositiveArgument(value, &input.square)) {
+        return UsageError("--square must be a positive length in metres");
+      }
     } else {
       return UsageError("unknown option '" + arg + "'");
     }
