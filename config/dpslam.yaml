@@ -30,6 +30,9 @@ dpslam:
   resample_fraction: 0.5
   # Longer beams only clear free space up to this distance (m); 0 = each scan's range_max.
   max_usable_range: 15.0
+  # No-return beams (+inf) clear free space up to this distance (m); 0 = not at all. A URG indoors
+  # can report half its beams as no-returns (glass, dark or glancing walls): there 0 keeps the walls
+  # (tinySLAM's logs: map agreement 0.74 -> 0.96, 0.6x the CPU; BENCHMARKS.md).
   no_return_clear_distance: 4.0
   # Every n-th beam enters the particle weight (the penetration likelihood traces the whole beam).
   weight_beam_stride: 4
