@@ -43,6 +43,10 @@ find_package(OpenCV REQUIRED COMPONENTS calib3d core features2d imgproc imgcodec
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED IMPORTED_TARGET yaml-cpp)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# The executables allocate through jemalloc: the shared grid's per-cell entry lists grow and
+# shrink by the million, and on jemalloc the filter takes a median 0.88x the wall time it takes
+# on glibc's malloc (BENCHMARKS.md).
+pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
 # The particle filter spreads its particles' proposals over the cores (core/dpslam).
 find_package(OpenMP REQUIRED)
 
@@ -81,7 +85,8 @@ set(SAR_SLAM_EXECUTABLES)
 foreach(source ${SAR_SLAM_EXECUTABLE_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} ${PROJECT_NAME}_ros)
+  # jemalloc on the executable itself, ahead of libc, so that its malloc is the process's.
+  target_link_libraries(${name} ${PROJECT_NAME}_ros PkgConfig::JEMALLOC)
   list(APPEND SAR_SLAM_EXECUTABLES ${name})
 endforeach()
 

@@ -40,6 +40,7 @@
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>urdfdom</depend>
+  <depend>libjemalloc-dev</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

@@ -16,6 +16,8 @@ PACKAGES=(
   python3-diagnostic-msgs python3-nav-msgs python3-geometry-msgs python3-sensor-msgs
   # algorithms
   libeigen3-dev libopencv-dev libpcl-dev liboctomap-dev libompl-dev liburdfdom-dev libyaml-cpp-dev
+  # the executables' allocator (CMakeLists.txt)
+  libjemalloc-dev
   # real stereo calibration pairs (/usr/share/mrpt/datasets/stereo-calib) for the stereo_calibrate test
   mrpt-common
   # build and test
