@@ -72,6 +72,23 @@ struct NodeOptions {
   }
 };
 
+// A node whose filter section starts from other defaults than FilterOptions{}'s.
+struct TunedNodeOptions {
+  FilterOptions filter = Tuned();
+
+  static FilterOptions Tuned() {
+    FilterOptions f;
+    f.particles = 77;
+    f.mode = "exact";
+    return f;
+  }
+  static const OptionSchema<TunedNodeOptions>& Schema() {
+    static const OptionSchema<TunedNodeOptions> schema =
+        OptionSchema<TunedNodeOptions>().Nested("filter", &TunedNodeOptions::filter);
+    return schema;
+  }
+};
+
 ParamMap Params(std::initializer_list<std::pair<const std::string, ParamValue>> entries) {
   ParamMap params;
   for (const auto& [key, value] : entries) params.Set(key, value);
@@ -404,6 +421,26 @@ TEST(ParamsDescribe, DeclaredListsNestedKeysInOrder) {
   EXPECT_EQ(declared[10].key, "node/driver/port");
   EXPECT_TRUE(declared[10].info.required);
   EXPECT_EQ(std::get<double>(declared[11].info.default_value), 10.0);
+}
+
+TEST(ParamsDescribe, NestedSectionsDocumentTheEnclosingStructsDefaults) {
+  // What a key left out loads to, Declared() and the defaults YAML must say, not FilterOptions{}'s.
+  const Result<TunedNodeOptions> loaded = TunedNodeOptions::Schema().Load(ParamMap{});
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded.value().filter.particles, 77);
+  const std::vector<DeclaredOption> declared = TunedNodeOptions::Schema().Declared();
+  const auto find = [&](const std::string& key) {
+    for (const DeclaredOption& d : declared) {
+      if (d.key == key) return d.info.default_value;
+    }
+    ADD_FAILURE() << key << " not declared";
+    return ParamValue{};
+  };
+  EXPECT_EQ(std::get<std::int64_t>(find("filter/particles")), 77);
+  EXPECT_EQ(std::get<std::string>(find("filter/mode")), "exact");
+  EXPECT_EQ(std::get<double>(find("filter/resolution")), FilterOptions{}.resolution);
+  EXPECT_NE(TunedNodeOptions::Schema().Describe().find("filter/particles (int, default 77"), std::string::npos)
+      << TunedNodeOptions::Schema().Describe();
 }
 
 TEST(ParamsFormat, ValuesReadAsTheirTypeInYaml) {

@@ -218,7 +218,9 @@ class OptionSchema {
   }
 
   /// A section holding another component's options (Sub::Schema()) under `name`, e.g. a node's
-  /// "grid" section; its keys, defaults and rules are loaded and checked with this schema's.
+  /// "grid" section; its keys, defaults and rules are loaded and checked with this schema's. Its
+  /// defaults are this struct's (Options{}.*field), which may differ from Sub{}'s: a key left out
+  /// keeps them, and Declared() documents them.
   template <typename Sub>
   OptionSchema& Nested(std::string name, Sub Options::*field) {
     params_detail::CheckOptionName(name, Names());
@@ -235,8 +237,9 @@ class OptionSchema {
     entry.rules_nested = [field](const Options& options, const std::string& key, Status* status) {
       Sub::Schema().CheckRules(options.*field, key, status);
     };
-    entry.declare_nested = [](const std::string& key, std::vector<DeclaredOption>* out) {
-      Sub::Schema().Declare(key, out);
+    entry.declare_nested = [field](const std::string& key, const Options& defaults,
+                                   std::vector<DeclaredOption>* out) {
+      Sub::Schema().Declare(key, defaults.*field, out);
     };
     entries_.push_back(std::move(entry));
     return *this;
@@ -284,7 +287,7 @@ class OptionSchema {
   /// Every option with its full key under `prefix`, in declaration order, nested sections inline.
   std::vector<DeclaredOption> Declared(const std::string& prefix = "") const {
     std::vector<DeclaredOption> out;
-    Declare(prefix, &out);
+    Declare(prefix, Options{}, &out);
     return out;
   }
 
@@ -335,13 +338,16 @@ class OptionSchema {
       status->Add(params_detail::RuleViolation(rule.description, values));
     }
   }
-  void Declare(const std::string& prefix, std::vector<DeclaredOption>* out) const {
+  /// The options under `prefix` with the values of `defaults` as their defaults.
+  void Declare(const std::string& prefix, const Options& defaults, std::vector<DeclaredOption>* out) const {
     for (const Entry& entry : entries_) {
       const std::string key = JoinKey(prefix, entry.info.name);
       if (entry.nested) {
-        entry.declare_nested(key, out);
+        entry.declare_nested(key, defaults, out);
       } else {
-        out->push_back({key, entry.info});
+        OptionInfo info = entry.info;
+        if (!info.required) info.default_value = entry.get(defaults);
+        out->push_back({key, std::move(info)});
       }
     }
   }
@@ -356,7 +362,7 @@ class OptionSchema {
         load_nested;
     std::function<void(const Options&, const std::string&, Status*)> check_nested;
     std::function<void(const Options&, const std::string&, Status*)> rules_nested;
-    std::function<void(const std::string&, std::vector<DeclaredOption>*)> declare_nested;
+    std::function<void(const std::string&, const Options&, std::vector<DeclaredOption>*)> declare_nested;
   };
   struct RuleEntry {
     std::string description;
