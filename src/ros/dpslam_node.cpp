@@ -171,11 +171,17 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   bool replaced = false;
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
-    replaced = slot_.has_value();
-    slot_ = std::move(input);
+    if (pending_.size() >= kPendingScans) {
+      pending_.pop_front();
+      replaced = true;
+    }
+    pending_.push_back(std::move(input));
   }
   slot_cv_.notify_one();
-  if (replaced) Drop("busy", "the filter was still busy with an earlier scan; the newest one waits instead");
+  if (replaced) {
+    Drop("busy", "the filter was still busy with earlier scans and " + std::to_string(kPendingScans) +
+                     " were waiting; the oldest of them was dropped");
+  }
 }
 
 void DpSlamNode::WorkerLoop() {
@@ -183,10 +189,10 @@ void DpSlamNode::WorkerLoop() {
     core::ScanInput input;
     {
       std::unique_lock<std::mutex> lock(slot_mutex_);
-      slot_cv_.wait(lock, [this] { return stop_ || slot_.has_value(); });
+      slot_cv_.wait(lock, [this] { return stop_ || !pending_.empty(); });
       if (stop_) return;
-      input = std::move(*slot_);
-      slot_.reset();
+      input = std::move(pending_.front());
+      pending_.pop_front();
     }
     Process(input);
   }
@@ -315,13 +321,13 @@ bool DpSlamNode::SaveMap(SaveFile::Request& request, SaveFile::Response& respons
 
 bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigger::Response& response) {
   std::lock_guard<std::mutex> filter_lock(filter_mutex_);
-  bool discarded = false;
+  std::size_t discarded = 0;
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
-    discarded = slot_.has_value();
-    slot_.reset();
+    discarded = pending_.size();
+    pending_.clear();
   }
-  if (discarded) Drop("reset", "a scan waiting for the filter was discarded by ~reset");
+  for (std::size_t i = 0; i < discarded; ++i) Drop("reset", "a scan waiting for the filter was discarded by ~reset");
   filter_ = std::make_unique<core::DpSlamFilter>(options_.dpslam, options_.seed);
   cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
   cutter_first_scan_ = 0;

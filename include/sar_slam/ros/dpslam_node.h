@@ -3,16 +3,17 @@
 //
 // Data flow: /scan -> tf2_ros::MessageFilter (waits, bounded by ~scan_queue_size, until tf has
 // odom at the scan's stamp) -> OnScan (spinner thread: header, beam count and stamp checks, the
-// odometry and laser mount from tf) -> a one-scan slot -> the worker thread runs the filter and
-// publishes. The slot is latest-wins: a scan that arrives while the worker is busy replaces the one
-// waiting there, which is dropped and counted ("busy"), so no queue grows without bound and the
-// filter always works on the newest data. map -> odom is re-broadcast by a timer on the spinner.
+// odometry and laser mount from tf) -> a short queue (kPendingScans) -> the worker thread runs the
+// filter and publishes. The queue takes a burst, such as the scans the MessageFilter releases
+// together once a late transform arrives, without losing any. When it is full, the oldest waiting
+// scan is dropped and counted ("busy"): no queue grows without bound, and a filter that cannot keep
+// up works on recent data. map -> odom is re-broadcast by a timer on the spinner.
 //
 // Threads and locks:
 //   spinner (ros::spin): scan and tf-failure callbacks, the tf timer, diagnostics, services.
 //     gate_ is touched by the spinner only.
 //   worker: filter_ (under filter_mutex_, which services also take).
-//   slot_mutex_ guards slot_ and stop_; stats_mutex_ guards stats_ and map_to_odom_.
+//   slot_mutex_ guards pending_ and stop_; stats_mutex_ guards stats_ and map_to_odom_.
 //   Lock order: filter_mutex_ before stats_mutex_; slot_mutex_ is never held with another.
 #pragma once
 
@@ -136,9 +137,11 @@ class DpSlamNode {
   std::size_t cutter_first_scan_ = 0;
   std::optional<double> last_map_stamp_;
 
-  std::mutex slot_mutex_;  ///< guards slot_ and stop_
+  /// Scans that may wait for the worker; a burst longer than this loses its oldest scans.
+  static constexpr std::size_t kPendingScans = 4;
+  std::mutex slot_mutex_;  ///< guards pending_ and stop_
   std::condition_variable slot_cv_;
-  std::optional<core::ScanInput> slot_;
+  std::deque<core::ScanInput> pending_;  ///< oldest first, at most kPendingScans
   bool stop_ = false;
   std::thread worker_;
 
