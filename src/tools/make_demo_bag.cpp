@@ -2,13 +2,16 @@
 // loop demo world (core/sim/drive.h) with drifting wheel odometry, written through the BagWriter
 // like a recorded robot (/scan, /odom, /tf, /tf_static, /ground_truth/odom).
 //   make_demo_bag OUT.bag [--seed N]
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/sim/drive.h"
 #include "sar_slam/ros/bag_writer.h"
 
 #include <ros/time.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -23,9 +26,7 @@ int main(int argc, char** argv) {
       std::cerr << "make_demo_bag: unknown argument '" << argv[2] << "'\nusage: make_demo_bag OUT.bag [--seed N]\n";
       return 2;
     }
-    try {
-      options.seed = std::stoull(argv[3]);
-    } catch (const std::exception&) {
+    if (!sar_slam::core::ParseCountArgument(argv[3], 0, std::numeric_limits<std::uint64_t>::max(), &options.seed)) {
       std::cerr << "make_demo_bag: --seed must be a non-negative integer (got '" << argv[3] << "')\n";
       return 2;
     }

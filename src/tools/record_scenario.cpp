@@ -4,6 +4,7 @@
 //                   [--no-stereo] [--robot pioneer3dx|crawler] [--laser NAME] [--format png|jpeg]
 // A scene or route given by name is config/scenes/NAME.yaml (config/scenes/routes/NAME.yaml) of
 // the sar_slam package.
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/ros/bag_writer.h"
 #include "sar_slam/ros/scenario_recorder.h"
 
@@ -11,6 +12,7 @@
 #include <ros/time.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -56,18 +58,12 @@ int main(int argc, char** argv) {
     if (args.count(required) == 0) return Fail(std::string(required) + " is required");
   }
   sar_slam::ros_bridge::ScenarioOptions options;
-  try {
-    std::size_t used = 0;
-    const long long seed = std::stoll(args["--seed"], &used);
-    if (used != args["--seed"].size() || seed < 0 || seed > 2147483647) throw std::invalid_argument("seed");
-    options.sim.seed = static_cast<int>(seed);
-    if (args.count("--duration")) {
-      options.duration = std::stod(args["--duration"], &used);
-      if (used != args["--duration"].size() || !(options.duration > 0.0)) throw std::invalid_argument("duration");
-    }
-  } catch (const std::exception&) {
+  std::uint64_t seed = 0;
+  if (!sar_slam::core::ParseCountArgument(args["--seed"], 0, 2147483647, &seed) ||
+      (args.count("--duration") && !sar_slam::core::ParsePositiveArgument(args["--duration"], &options.duration))) {
     return Fail("--seed must be an integer in 0..2147483647 and --duration a positive number of seconds");
   }
+  options.sim.seed = static_cast<int>(seed);
   if (args.count("--robot")) options.sim.robot = args["--robot"];
   if (args.count("--laser")) options.sim.laser = args["--laser"];
   if (args.count("--format")) options.image_format = args["--format"];

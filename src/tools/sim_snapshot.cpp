@@ -3,6 +3,7 @@
 // scene and for the issue notes.
 //   sim_snapshot --scene SCENE.yaml --out PREFIX [--pose X Y YAW] [--robot pioneer3dx|crawler]
 // writes PREFIX_stereo.png (left | right).
+#include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/sim/simulator.h"
 
 #include <opencv2/features2d.hpp>
@@ -19,27 +20,29 @@ int main(int argc, char** argv) {
   std::string scene_path, out, robot = "pioneer3dx";
   bool have_pose = false;
   sar_slam::core::Pose2D pose;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (arg == "--scene" && i + 1 < argc) {
-        scene_path = argv[++i];
-      } else if (arg == "--out" && i + 1 < argc) {
-        out = argv[++i];
-      } else if (arg == "--robot" && i + 1 < argc) {
-        robot = argv[++i];
-      } else if (arg == "--pose" && i + 3 < argc) {
-        pose = sar_slam::core::Pose2D(std::stod(argv[i + 1]), std::stod(argv[i + 2]), std::stod(argv[i + 3]));
-        have_pose = true;
-        i += 3;
-      } else {
-        std::cerr << "sim_snapshot: unexpected argument '" << arg << "'\n" << kUsage;
-        return 2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--scene" && i + 1 < argc) {
+      scene_path = argv[++i];
+    } else if (arg == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (arg == "--robot" && i + 1 < argc) {
+      robot = argv[++i];
+    } else if (arg == "--pose" && i + 3 < argc) {
+      double xyt[3];
+      for (int k = 0; k < 3; ++k) {
+        if (sar_slam::core::ParseReal(argv[i + 1 + k], &xyt[k]) != sar_slam::core::FieldParse::kOk) {
+          std::cerr << "sim_snapshot: --pose needs three numbers\n" << kUsage;
+          return 2;
+        }
       }
+      pose = sar_slam::core::Pose2D(xyt[0], xyt[1], xyt[2]);
+      have_pose = true;
+      i += 3;
+    } else {
+      std::cerr << "sim_snapshot: unexpected argument '" << arg << "'\n" << kUsage;
+      return 2;
     }
-  } catch (const std::exception&) {
-    std::cerr << "sim_snapshot: --pose needs three numbers\n" << kUsage;
-    return 2;
   }
   if (scene_path.empty() || out.empty()) {
     std::cerr << kUsage;

@@ -95,7 +95,8 @@ class CellIncrementSums {
   /// Adds `delta` to the sum of `cell`.
   void Add(const LatticeCell& cell, const CellEvidence& delta) {
     std::int32_t* dense = DenseSlot(cell);
-    std::int32_t& slot = dense != nullptr ? *dense : far_.GetOrCompute(cell.x(), cell.y(), [] { return std::int32_t{-1}; });
+    std::int32_t& slot =
+        dense != nullptr ? *dense : far_.GetOrCompute(cell.x(), cell.y(), [] { return std::int32_t{-1}; });
     if (slot < 0) {
       slot = static_cast<std::int32_t>(items_.size());
       items_.push_back({cell, delta});
