@@ -95,48 +95,50 @@ class PenetrationModel {
 
 // ---- templates --------------------------------------------------------------------------------
 
+namespace ray_detail {
+
+// One axis of the traversal: the step direction, the distance along the ray to the next cell
+// border, and the distance between borders.
+struct Axis {
+  int step;
+  double next;
+  double spacing;
+};
+
+inline Axis StartAxis(int cell, double from, double dir, double resolution) {
+  if (dir > 0.0) return {1, ((cell + 1) * resolution - from) / dir, resolution / dir};
+  if (dir < 0.0) return {-1, (cell * resolution - from) / dir, -resolution / dir};
+  return {0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+}
+
+}  // namespace ray_detail
+
 template <typename Visit>
 void ForEachRayCell(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution, const Visit& visit) {
   const Eigen::Vector2d delta = to - from;
   const double length = delta.norm();
   if (length == 0.0) return;
-  LatticeCell cell(static_cast<int>(std::floor(from.x() / resolution)), static_cast<int>(std::floor(from.y() / resolution)));
   const Eigen::Vector2d dir = delta / length;
-  // Per axis: the step direction, the distance along the ray to the next cell border, and the
-  // distance between borders.
-  int step[2];
-  double next[2], spacing[2];
-  for (int a = 0; a < 2; ++a) {
-    if (dir[a] > 0.0) {
-      step[a] = 1;
-      next[a] = ((cell[a] + 1) * resolution - from[a]) / dir[a];
-      spacing[a] = resolution / dir[a];
-    } else if (dir[a] < 0.0) {
-      step[a] = -1;
-      next[a] = (cell[a] * resolution - from[a]) / dir[a];
-      spacing[a] = -resolution / dir[a];
-    } else {
-      step[a] = 0;
-      next[a] = std::numeric_limits<double>::infinity();
-      spacing[a] = std::numeric_limits<double>::infinity();
-    }
-  }
+  // The cell and the axes are plain scalars, each axis stepped by a select: an array indexed by the
+  // axis of the next border would live on the stack, and reading the cell back as a whole after a
+  // store to one coordinate stalls store forwarding on every cell (the traversal ran at half speed).
+  int x = static_cast<int>(std::floor(from.x() / resolution));
+  int y = static_cast<int>(std::floor(from.y() / resolution));
+  ray_detail::Axis ax = ray_detail::StartAxis(x, from.x(), dir.x(), resolution);
+  ray_detail::Axis ay = ray_detail::StartAxis(y, from.y(), dir.y(), resolution);
   double travelled = 0.0;
   while (true) {
-    const int axis = next[0] < next[1] ? 0 : 1;
-    const double exit = std::min(next[axis], length);
-    if (exit > travelled && !visit(RayCell{cell, exit - travelled, exit})) return;
-    if (next[axis] >= length) return;
+    const double border = std::min(ax.next, ay.next);  // the next border, on either axis
+    const double exit = std::min(border, length);
+    if (exit > travelled && !visit(RayCell{LatticeCell(x, y), exit - travelled, exit})) return;
+    if (border >= length) return;
     travelled = exit;
-    if (next[0] == next[1]) {  // exactly through a corner: step both axes, skip the touched cells
-      cell[0] += step[0];
-      cell[1] += step[1];
-      next[0] += spacing[0];
-      next[1] += spacing[1];
-    } else {
-      cell[axis] += step[axis];
-      next[axis] += spacing[axis];
-    }
+    // Exactly through a corner both axes step, and the cells it only touches are skipped.
+    const bool step_x = ax.next <= ay.next, step_y = ay.next <= ax.next;
+    x = step_x ? x + ax.step : x;
+    ax.next = step_x ? ax.next + ax.spacing : ax.next;
+    y = step_y ? y + ay.step : y;
+    ay.next = step_y ? ay.next + ay.spacing : ay.next;
   }
 }
 
