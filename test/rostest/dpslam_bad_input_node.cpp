@@ -13,14 +13,9 @@
 #include "sar_slam/ros/msg_conversion.h"
 #include "sar_slam/SaveFile.h"
 
-#include <diagnostic_msgs/DiagnosticArray.h>
-#include <gtest/gtest.h>
-#include <nav_msgs/OccupancyGrid.h>
-#include <ros/callback_queue.h>
-#include <ros/ros.h>
-#include <sensor_msgs/LaserScan.h>
+#include "../support/dpslam_harness.h"
+
 #include <std_srvs/Trigger.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <unistd.h>
 
@@ -40,100 +35,10 @@ namespace sar_slam::ros_bridge {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr std::size_t kBeams = 181;
-constexpr double kHalfRoom = 3.0;  // m
-constexpr double kWaitSeconds = 20.0;
-
-// Everything the test observes, served from one queue while it waits.
-struct Harness {
-  ros::NodeHandle nh;
-  ros::CallbackQueue queue;
-  ros::Publisher scan_pub, tf_pub, tf_static_pub;
-  ros::Subscriber diagnostics_sub, map_sub, tf_sub;
-  std::map<std::string, std::string> diagnostics;  // the latest DP-SLAM status values
-  std::size_t diagnostics_received = 0;
-  std::optional<nav_msgs::OccupancyGrid> map;
-  std::vector<ros::Time> map_to_odom_stamps;
-  ros::Time t0;
-  std::size_t sent = 0;
-
-  Harness() {
-    nh.setCallbackQueue(&queue);
-    scan_pub = nh.advertise<sensor_msgs::LaserScan>("/scan", 10);
-    tf_pub = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
-    tf_static_pub = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
-    diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
-          for (const diagnostic_msgs::DiagnosticStatus& status : msg->status) {
-            if (status.name.find("DP-SLAM") == std::string::npos) continue;
-            diagnostics.clear();
-            for (const diagnostic_msgs::KeyValue& kv : status.values) diagnostics[kv.key] = kv.value;
-            ++diagnostics_received;
-          }
-        });
-    map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
-        "/map", 10, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { map = *msg; });
-    tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 1000, [this](const tf2_msgs::TFMessage::ConstPtr& msg) {
-      for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-        if (t.header.frame_id == "map" && t.child_frame_id == "odom") map_to_odom_stamps.push_back(t.header.stamp);
-      }
-    });
-  }
-
-  bool WaitFor(const std::function<bool()>& done, double seconds = kWaitSeconds) {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (!done() && ros::ok() && ros::WallTime::now() < deadline) queue.callAvailable(ros::WallDuration(0.02));
-    return done();
-  }
-
-  std::uint64_t Count(const std::string& key) const {
-    const auto it = diagnostics.find(key);
-    return it == diagnostics.end() ? 0 : std::stoull(it->second);
-  }
-
-  // Received, and processed, dropped or waiting: every scan sent has an outcome.
-  bool Accounted() const {
-    return Count("scans received") == sent &&
-           Count("scans processed") + Count("scans dropped") + Count("scans waiting for tf") == sent;
-  }
-
-  void Send(const sensor_msgs::LaserScan& scan) {
-    scan_pub.publish(scan);
-    ++sent;
-    ASSERT_TRUE(WaitFor([this] { return Accounted(); })) << "scan " << sent << " not accounted for";
-  }
-
-  sensor_msgs::LaserScan Scan(const ros::Time& stamp, std::size_t beams = kBeams,
-                              const std::string& frame = "base_laser") const {
-    sensor_msgs::LaserScan scan;
-    scan.header.stamp = stamp;
-    scan.header.frame_id = frame;
-    scan.angle_min = static_cast<float>(-M_PI / 2);
-    scan.angle_increment = static_cast<float>(M_PI / (beams - 1));
-    scan.angle_max = static_cast<float>(M_PI / 2);
-    scan.range_min = 0.05f;
-    scan.range_max = 10.0f;
-    for (std::size_t i = 0; i < beams; ++i) {
-      const double a = scan.angle_min + i * scan.angle_increment;
-      scan.ranges.push_back(static_cast<float>(kHalfRoom / std::max(std::abs(std::cos(a)), std::abs(std::sin(a)))));
-    }
-    return scan;
-  }
-
-  ros::Time Stamp(double seconds_after_t0) const { return t0 + ros::Duration(seconds_after_t0); }
-};
+using test::Harness;
+using test::kBeams;
 
 Harness* harness = nullptr;
-
-geometry_msgs::TransformStamped Identity(const ros::Time& stamp, const std::string& parent, const std::string& child) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.rotation.w = 1.0;
-  return t;
-}
 
 SaveFile::Response CallWithPath(const std::string& service, const std::string& path) {
   SaveFile srv;
@@ -166,13 +71,7 @@ TEST(DpSlamBadInput, NothingIsPublishedBeforeTheFirstScan) {
 TEST(DpSlamBadInput, EveryBadScanIsDroppedAndCountedUnderItsReason) {
   Harness& h = *harness;
   h.t0 = ros::Time::now();
-  // The odometry of the whole test in one message (static robot), and the laser mount.
-  tf2_msgs::TFMessage odometry;
-  for (int i = -20; i <= 400; ++i) odometry.transforms.push_back(Identity(h.Stamp(0.05 * i), "odom", "base_link"));
-  h.tf_pub.publish(odometry);
-  tf2_msgs::TFMessage mount;
-  mount.transforms.push_back(Identity(ros::Time(0), "base_link", "base_laser"));
-  h.tf_static_pub.publish(mount);
+  test::PublishStandingRobot(h);
 
   for (int i = 0; i < 4; ++i) h.Send(h.Scan(h.Stamp(0.1 * i)));
   ASSERT_TRUE(h.WaitFor([&] { return h.Count("scans processed") == 4; }));
@@ -296,7 +195,7 @@ TEST(DpSlamBadInput, ResetStartsANewMapFromTheSameSeed) {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "dpslam_bad_input_test");
   ::testing::InitGoogleTest(&argc, argv);
-  sar_slam::ros_bridge::Harness harness;
+  sar_slam::test::Harness harness;
   sar_slam::ros_bridge::harness = &harness;
   return RUN_ALL_TESTS();
 }
