@@ -121,7 +121,8 @@ void ForEachRayCell(const Eigen::Vector2d& from, const Eigen::Vector2d& to, doub
   const Eigen::Vector2d dir = delta / length;
   // The cell and the axes are plain scalars, each axis stepped by a select: an array indexed by the
   // axis of the next border would live on the stack, and reading the cell back as a whole after a
-  // store to one coordinate stalls store forwarding on every cell (the traversal ran at half speed).
+  // store to one coordinate stalls store forwarding on every cell (perf annotate put about half of
+  // the insertion's tracing there; BENCHMARKS.md has the A/B).
   int x = static_cast<int>(std::floor(from.x() / resolution));
   int y = static_cast<int>(std::floor(from.y() / resolution));
   ray_detail::Axis ax = ray_detail::StartAxis(x, from.x(), dir.x(), resolution);
