@@ -58,10 +58,12 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
   entropy_pub_ = private_nh.advertise<std_msgs::Float64>("entropy", kPublisherQueueSize);
   // Not latched: every sub-map matters to the levels above, so they get a deep queue instead.
   submap_pub_ = nh.advertise<sar_slam::Submap>(kDpSlamSubmapTopic, kSubmapQueueSize);
-  save_map_srv_ = private_nh.advertiseService("save_map", &DpSlamNode::SaveMap, this);
-  reset_srv_ = private_nh.advertiseService("reset", &DpSlamNode::Reset, this);
-  save_state_srv_ = private_nh.advertiseService("save_state", &DpSlamNode::SaveState, this);
-  load_state_srv_ = private_nh.advertiseService("load_state", &DpSlamNode::LoadState, this);
+  ros::NodeHandle service_nh(private_nh);
+  service_nh.setCallbackQueue(&service_queue_);
+  save_map_srv_ = service_nh.advertiseService("save_map", &DpSlamNode::SaveMap, this);
+  reset_srv_ = service_nh.advertiseService("reset", &DpSlamNode::Reset, this);
+  save_state_srv_ = service_nh.advertiseService("save_state", &DpSlamNode::SaveState, this);
+  load_state_srv_ = service_nh.advertiseService("load_state", &DpSlamNode::LoadState, this);
 
   updater_.setHardwareID("none");
   updater_.add("DP-SLAM", this, &DpSlamNode::Diagnose);
@@ -87,9 +89,12 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
   if (options_.publish_map_to_odom) {
     tf_timer_ = nh.createTimer(ros::Duration(options_.transform_publish_period), &DpSlamNode::PublishMapToOdom, this);
   }
+  service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
+  service_spinner_->start();
 }
 
 DpSlamNode::~DpSlamNode() {
+  service_spinner_->stop();  // waits for a service in progress
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
     stop_ = true;
@@ -143,12 +148,18 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   }
   core::ScanInput input;
   input.scan = FromRosScan(*msg);
-  const core::ScanVerdict verdict = gate_.Check(input.scan);
+  core::ScanVerdict verdict;
+  std::size_t first_beam_count = 0;
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    verdict = gate_.Check(input.scan);
+    first_beam_count = gate_.beam_count();
+  }
   if (verdict != core::ScanVerdict::kAccepted) {
     std::ostringstream detail;
     detail << "stamp " << msg->header.stamp << ", " << msg->ranges.size() << " beams";
     if (verdict == core::ScanVerdict::kInvalidHeader) detail << ": " << core::ValidateScan(input.scan);
-    if (verdict == core::ScanVerdict::kBeamCountChanged) detail << " (the first scan had " << gate_.beam_count() << ")";
+    if (verdict == core::ScanVerdict::kBeamCountChanged) detail << " (the first scan had " << first_beam_count << ")";
     Drop(core::ToString(verdict), detail.str());
     return;
   }
@@ -166,7 +177,10 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   }
   input.odom_pose = *odom.pose;
   input.laser_mount = *mount.pose;
-  gate_.MarkUsed(input.scan.stamp);
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    gate_.MarkUsed(input.scan.stamp);
+  }
 
   bool replaced = false;
   {
@@ -332,7 +346,10 @@ bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigge
   cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
   cutter_first_scan_ = 0;
   last_map_stamp_.reset();
-  gate_.Reset();
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    gate_.Reset();
+  }
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     map_to_odom_.reset();

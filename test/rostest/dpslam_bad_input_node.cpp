@@ -8,7 +8,8 @@
 // invalid header, an empty frame id, a stamp older than tf's cache, three scans in a frame tf has
 // never heard of (the MessageFilter queue holds 2: one is pushed out, two wait), then good scans
 // again. The node must stay up, count each drop under its reason, and still serve /map; save_map
-// must write what /map holds; reset must start a new map.
+// must write what /map holds; map -> odom and the diagnostics must go on while a service holds the
+// filter; reset must start a new map.
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/ros/msg_conversion.h"
 #include "sar_slam/SaveFile.h"
@@ -17,6 +18,8 @@
 
 #include <std_srvs/Trigger.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +32,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace sar_slam::ros_bridge {
@@ -149,6 +153,37 @@ TEST(DpSlamBadInput, SaveMapWritesWhatMapServes) {
   EXPECT_FALSE(unwritable.success);
   EXPECT_NE(unwritable.message.find("cannot save the map"), std::string::npos) << unwritable.message;
   fs::remove_all(dir);
+}
+
+// A service holds the filter for as long as its file takes (a large state: seconds). It runs on its
+// own thread, so map -> odom and the diagnostics go on meanwhile. Here save_state writes into a FIFO
+// that the test reads only afterwards; the state is larger than the pipe's 64 KiB buffer (checked
+// below), so the call cannot finish before that. With the services on the spinner this test saw 1
+// transform and 0 reports in 20 s.
+TEST(DpSlamBadInput, MapToOdomAndDiagnosticsGoOnWhileAServiceHoldsTheFilter) {
+  Harness& h = *harness;
+  const fs::path fifo = fs::temp_directory_path() / ("sar_slam_dpslam_fifo_" + std::to_string(::getpid()));
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << "mkfifo " << fifo;
+  SaveFile::Response saved;
+  std::thread caller([&] { saved = CallWithPath("/dpslam/save_state", fifo.string()); });
+  // The node opens the FIFO for writing inside the service, with the filter held; this open
+  // returns once it has.
+  const int reader = ::open(fifo.c_str(), O_RDONLY);
+  ASSERT_GE(reader, 0);
+  const std::size_t stamps = h.map_to_odom_stamps.size(), reports = h.diagnostics_received;
+  // 20 Hz and 20 Hz (diagnostic_period 0.05): 10 of each take half a second.
+  EXPECT_TRUE(h.WaitFor([&] {
+    return h.map_to_odom_stamps.size() >= stamps + 10 && h.diagnostics_received >= reports + 10;
+  })) << "map -> odom and diagnostics stopped while save_state held the filter: "
+      << h.map_to_odom_stamps.size() - stamps << " transforms, " << h.diagnostics_received - reports << " reports";
+  std::string state;
+  char buffer[65536];
+  for (ssize_t n; (n = ::read(reader, buffer, sizeof buffer)) > 0;) state.append(buffer, static_cast<std::size_t>(n));
+  ::close(reader);
+  caller.join();
+  EXPECT_TRUE(saved.success) << saved.message;
+  EXPECT_GT(state.size(), 65536u) << "the state fits the pipe's buffer: the call could finish unread";
+  fs::remove(fifo);
 }
 
 // save_state writes the whole filter; load_state of a bad file refuses and keeps the running map;

@@ -10,11 +10,16 @@
 // up works on recent data. map -> odom is re-broadcast by a timer on the spinner.
 //
 // Threads and locks:
-//   spinner (ros::spin): scan and tf-failure callbacks, the tf timer, diagnostics, services.
-//     gate_ is touched by the spinner only.
+//   spinner (ros::spin): scan and tf-failure callbacks, the tf timer, diagnostics.
+//   service thread (its own callback queue): save_map, save_state, load_state, reset. They hold
+//     the filter, for as long as a large state takes to write; on their own thread the spinner goes
+//     on meanwhile, so map -> odom and diagnostics keep coming and scans keep being counted (the
+//     worker waits, so a long call ends in `busy` drops, not in a silent subscriber queue).
 //   worker: filter_ (under filter_mutex_, which services also take).
-//   slot_mutex_ guards pending_ and stop_; stats_mutex_ guards stats_ and map_to_odom_.
-//   Lock order: filter_mutex_ before stats_mutex_; slot_mutex_ is never held with another.
+//   slot_mutex_ guards pending_ and stop_; stats_mutex_ guards stats_ and map_to_odom_;
+//   gate_mutex_ guards gate_ (the spinner checks scans, reset starts it again).
+//   Lock order: filter_mutex_ before stats_mutex_, slot_mutex_ and gate_mutex_; those three are
+//   never held together.
 #pragma once
 
 #include "sar_slam/core/dpslam/dpslam_filter.h"
@@ -27,7 +32,9 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <message_filters/subscriber.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <ros/spinner.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -112,7 +119,8 @@ class DpSlamNode {
   TfBridge tf_;
   message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
   std::unique_ptr<MessageFilter> scan_filter_;
-  core::ScanGate gate_;  // spinner thread only
+  std::mutex gate_mutex_;  ///< guards gate_
+  core::ScanGate gate_;
 
   ros::Publisher map_pub_;
   ros::Publisher metadata_pub_;
@@ -120,10 +128,14 @@ class DpSlamNode {
   ros::Publisher particles_pub_;
   ros::Publisher entropy_pub_;
   ros::Publisher submap_pub_;
+  // The services' callbacks; declared before the servers, which take their callbacks off it when
+  // they are destroyed.
+  ros::CallbackQueue service_queue_;
   ros::ServiceServer save_map_srv_;
   ros::ServiceServer reset_srv_;
   ros::ServiceServer save_state_srv_;
   ros::ServiceServer load_state_srv_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;  ///< serves service_queue_
   ros::Timer tf_timer_;
   ros::Time last_map_to_odom_stamp_;  // spinner thread only
   diagnostic_updater::Updater updater_;
