@@ -59,8 +59,9 @@ struct Harness {
     map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
         "/map", 10, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { map = *msg; });
     pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "/dpslam/pose", 1000,
-        [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) { pose_stamps.push_back(msg->header.stamp); });
+        "/dpslam/pose", 1000, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+          pose_stamps.push_back(msg->header.stamp);
+        });
     tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 1000, [this](const tf2_msgs::TFMessage::ConstPtr& msg) {
       for (const geometry_msgs::TransformStamped& t : msg->transforms) {
         if (t.header.frame_id == "map" && t.child_frame_id == "odom") map_to_odom_stamps.push_back(t.header.stamp);
@@ -111,7 +112,8 @@ struct Harness {
   ros::Time Stamp(double seconds_after_t0) const { return t0 + ros::Duration(seconds_after_t0); }
 };
 
-inline geometry_msgs::TransformStamped Identity(const ros::Time& stamp, const std::string& parent, const std::string& child) {
+inline geometry_msgs::TransformStamped Identity(const ros::Time& stamp, const std::string& parent,
+                                                const std::string& child) {
   geometry_msgs::TransformStamped t;
   t.header.stamp = stamp;
   t.header.frame_id = parent;
