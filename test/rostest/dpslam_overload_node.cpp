@@ -10,6 +10,8 @@
 // /dpslam/pose carries its stamp; and the poses come out in stamp order. The one timing assumption,
 // that the first scan of the burst is still in the filter when the fifth arrives, holds by a wide
 // margin (the test prints both).
+#include "sar_slam/ros/dpslam_node.h"
+
 #include "../support/dpslam_harness.h"
 
 #include <gtest/gtest.h>
@@ -24,7 +26,7 @@ namespace {
 using test::Harness;
 
 constexpr std::size_t kBurst = 12;
-constexpr std::size_t kPending = 4;  // the node's kPendingScans
+constexpr std::size_t kPending = DpSlamNode::kPendingScans;
 constexpr double kCatchUpSeconds = 90.0;
 
 Harness* harness = nullptr;

@@ -79,6 +79,9 @@ struct DpSlamNodeStats {
 
 class DpSlamNode {
  public:
+  /// Scans that may wait for the worker; a burst longer than this loses its oldest scans.
+  static constexpr std::size_t kPendingScans = 4;
+
   /// Subscribes, advertises and starts the worker. `options` must have been validated.
   DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const core::DpSlamNodeOptions& options);
   ~DpSlamNode();
@@ -149,8 +152,6 @@ class DpSlamNode {
   std::size_t cutter_first_scan_ = 0;
   std::optional<double> last_map_stamp_;
 
-  /// Scans that may wait for the worker; a burst longer than this loses its oldest scans.
-  static constexpr std::size_t kPendingScans = 4;
   std::mutex slot_mutex_;  ///< guards pending_ and stop_
   std::condition_variable slot_cv_;
   std::deque<core::ScanInput> pending_;  ///< oldest first, at most kPendingScans
