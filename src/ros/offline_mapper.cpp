@@ -100,6 +100,7 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"map_agreement_endpoints\": " << r.agreement_endpoints << ",\n"
       << "  \"submaps\": " << r.submaps << ",\n"
       << "  \"resamplings\": " << r.resamplings << ",\n"
+      << "  \"shared_insertions\": " << r.shared_insertions << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -187,6 +188,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       core::WriteSubmaps(options.out_dir, dpslam->submaps());
       report.submaps = dpslam->submaps().size();
       report.resamplings = dpslam->filter().resamplings();
+      report.shared_insertions = dpslam->filter().shared_insertions();
     }
 
     std::vector<Eigen::Vector2d> endpoints;

@@ -259,6 +259,106 @@ TEST(AncestryGrid, PruningBeforeTheInsertionSeesWhatPruningAfterItSees) {
   EXPECT_GT(merged_in_place, 0u);  // the case the order is for happened
 }
 
+// The filter inserts a scan common to all of a node's children (the copies resampling drew from
+// one particle) once, into the node. Every particle must see what it sees when each copy takes the
+// scan into its own leaf, through any later history, and the grid must hold fewer entries.
+TEST(AncestryGrid, AScanSharedThroughTheParentIsWhatEachCopySeesInItsOwnLeaf) {
+  constexpr int kParticles = 6;
+  std::mt19937 prng(5);
+  AncestryGrid shared(0.05), own(0.05);
+  std::vector<NodeId> ids_shared, ids_own;
+  const NodeId root_shared = shared.AddRoot(), root_own = own.AddRoot();
+  for (int i = 0; i < kParticles; ++i) {
+    ids_shared.push_back(shared.AddChild(root_shared));
+    ids_own.push_back(own.AddChild(root_own));
+  }
+  ids_shared = shared.Prune(ids_shared);
+  ids_own = own.Prune(ids_own);
+  std::uniform_int_distribution<int> pick(0, kParticles - 1), coord(-15, 15), cells_per_step(0, 30);
+  std::uniform_real_distribution<float> value(0.0f, 1.0f);
+  std::size_t shared_steps = 0;
+  for (int step = 0; step < 60; ++step) {
+    // Every other step resamples; the copies of one parent then take one scan, the others their own.
+    const bool resample = step % 2 == 0;
+    std::vector<int> parent(kParticles);
+    for (int i = 0; i < kParticles; ++i) parent[i] = resample ? pick(prng) : i;
+    std::vector<NodeId> next_shared, next_own;
+    for (int i = 0; i < kParticles; ++i) {
+      next_shared.push_back(resample ? shared.AddChild(ids_shared[parent[i]]) : ids_shared[i]);
+      next_own.push_back(resample ? own.AddChild(ids_own[parent[i]]) : ids_own[i]);
+    }
+    next_shared = shared.Prune(next_shared);
+    next_own = own.Prune(next_own);
+    std::map<int, CellIncrements> by_parent;  // one scan per parent: its copies share a pose
+    for (int i = 0; i < kParticles; ++i) {
+      if (by_parent.count(parent[i]) != 0) continue;
+      CellMap added;
+      for (int k = cells_per_step(prng); k > 0; --k) added[{coord(prng), coord(prng)}] = {value(prng), value(prng)};
+      for (const auto& [cell, delta] : added) by_parent[parent[i]].Add(LatticeCell(cell.first, cell.second), delta);
+    }
+    std::vector<AncestryGrid::View> views_shared, views_own;
+    std::vector<CellIncrements> increments_shared, increments_own;
+    std::map<int, int> copies;
+    for (int i = 0; i < kParticles; ++i) ++copies[parent[i]];
+    std::map<int, bool> inserted;
+    for (int i = 0; i < kParticles; ++i) {
+      views_own.push_back(own.MakeView(next_own[i]));
+      increments_own.push_back(by_parent[parent[i]]);
+      if (copies[parent[i]] == 1) {
+        views_shared.push_back(shared.MakeView(next_shared[i]));
+        increments_shared.push_back(by_parent[parent[i]]);
+      } else if (!inserted[parent[i]]) {
+        // The copies' common parent: a node whose children are exactly these empty leaves.
+        const NodeId up = shared.parent(next_shared[i]);
+        ASSERT_EQ(shared.children(up), static_cast<std::size_t>(copies[parent[i]]));
+        ASSERT_EQ(shared.cell_count(next_shared[i]), 0u);
+        views_shared.push_back(shared.MakeView(up));
+        increments_shared.push_back(by_parent[parent[i]]);
+        inserted[parent[i]] = true;
+        ++shared_steps;
+      }
+    }
+    shared.Accumulate(views_shared, increments_shared, 2);
+    own.Accumulate(views_own, increments_own, 2);
+    ids_shared = next_shared;
+    ids_own = next_own;
+    ASSERT_EQ(shared.CheckInvariants(), "") << "step " << step;
+    ASSERT_LE(shared.entry_count(), own.entry_count()) << "step " << step;
+    for (int i = 0; i < kParticles; ++i) {
+      const auto view_shared = shared.MakeView(ids_shared[i]), view_own = own.MakeView(ids_own[i]);
+      for (int x = -15; x <= 15; ++x) {
+        for (int y = -15; y <= 15; ++y) {
+          const CellEvidence* a = shared.Find(view_shared, {x, y});
+          const CellEvidence* b = own.Find(view_own, {x, y});
+          ASSERT_EQ(a == nullptr, b == nullptr) << "particle " << i << ", step " << step;
+          if (a != nullptr) {
+            ASSERT_EQ(*a, *b) << "particle " << i << ", step " << step;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(shared_steps, 10u);  // the case happened, often
+  EXPECT_LT(shared.entry_count(), own.entry_count());
+}
+
+TEST(AncestryGrid, AccumulateRefusesANodeWithItsAncestor) {
+  AncestryGrid grid(0.1);
+  const NodeId root = grid.AddRoot();
+  const NodeId a = grid.AddChild(root), b = grid.AddChild(root);
+  const NodeId aa = grid.AddChild(a);
+  CellIncrements one;
+  one.Add({0, 0}, {1.0f, 0.0f});
+  // A node and its grandchild: the grandchild would read what the node writes.
+  EXPECT_THROW(grid.Accumulate({grid.MakeView(root), grid.MakeView(aa)}, {one, one}, 1), std::invalid_argument);
+  EXPECT_EQ(grid.entry_count(), 0u);
+  // Inner nodes with disjoint descendants are fine.
+  grid.Accumulate({grid.MakeView(a), grid.MakeView(b)}, {one, one}, 1);
+  EXPECT_EQ(grid.entry_count(), 2u);
+  EXPECT_EQ(*grid.Find(grid.MakeView(aa), {0, 0}), (CellEvidence{1.0f, 0.0f}));
+  EXPECT_EQ(grid.CheckInvariants(), "");
+}
+
 TEST(CellIncrementSums, SumsEachCellOnceInFirstTouchOrderInsideAndOutsideTheBox) {
   CellIncrementSums sums;
   for (int scan = 0; scan < 2; ++scan) {  // the second scan must not see the first one's sums

@@ -146,6 +146,9 @@ TEST(MapCopyGrid, FilterOverEitherStoreGivesTheIdenticalTrajectoryAndMap) {
     copies.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
   }
   ASSERT_GT(shared.resamplings(), 0u) << "the drive must exercise resampling (AddChild copies)";
+  // The shared store inserts a scan once for copies of one particle; the copying store cannot.
+  EXPECT_GT(shared.shared_insertions(), 0u);
+  EXPECT_EQ(copies.shared_insertions(), 0u);
   EXPECT_EQ(copies.resamplings(), shared.resamplings());
   const Trajectory2D ts = shared.BestTrajectory(), tc = copies.BestTrajectory();
   ASSERT_EQ(tc.size(), ts.size());

@@ -167,7 +167,19 @@ void AncestryGrid::Write(NodeId node, const LatticeCell& cell, const CellEvidenc
 void AncestryGrid::Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments,
                               int threads) {
   if (views.size() != increments.size()) throw std::invalid_argument("Accumulate: one increment list per view");
-  RequireDistinctLeaves(*this, views, nodes_.size());
+  // Mark the written nodes, then walk up from each: meeting a mark is a write another view reads.
+  std::vector<char> written(nodes_.size(), 0);
+  for (const View& v : views) {
+    if (!IsNode(v.leaf()) || written[v.leaf()]) {
+      throw std::invalid_argument("Accumulate: node " + std::to_string(v.leaf()) + " is missing or repeated");
+    }
+    written[v.leaf()] = 1;
+  }
+  for (const View& v : views) {
+    for (NodeId n = nodes_[v.leaf()].parent; n != kNoNode; n = nodes_[n].parent) {
+      if (written[n]) throw std::invalid_argument("Accumulate: node " + std::to_string(n) + " is another's ancestor");
+    }
+  }
   // Grow the box once for all of them, so that the parallel part never reallocates it.
   for (const CellIncrements& inc : increments) {
     if (inc.size() == 0) continue;
@@ -180,18 +192,18 @@ void AncestryGrid::Accumulate(const std::vector<View>& views, const std::vector<
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) reduction(+ : added)
   for (int s = 0; s < CellIncrements::kStripes; ++s) {
     for (std::size_t k = 0; k < particles; ++k) {
-      const NodeId leaf = views[k].leaf();
-      std::vector<LatticeCell>& listed = nodes_[leaf].cells[s];
+      const NodeId target = views[k].leaf();
+      std::vector<LatticeCell>& listed = nodes_[target].cells[s];
       for (const CellIncrements::Item& item : increments[k].stripe(s)) {
-        // One search for the leaf's own entry; only where it has none are its ancestors looked up.
+        // One search for the node's own entry; only where it has none are its ancestors looked up.
         std::vector<Entry>& entries = *CellEntries(item.cell);
-        const auto it = LowerBound(entries, leaf);
-        if (it != entries.end() && it->node == leaf) {
+        const auto it = LowerBound(entries, target);
+        if (it != entries.end() && it->node == target) {
           it->evidence = AddedEvidence(&it->evidence, item.delta);
           continue;
         }
         const CellEvidence next = AddedEvidence(Nearest(views[k], entries, /*skip_leaf=*/true), item.delta);
-        entries.insert(it, Entry{leaf, next});
+        entries.insert(it, Entry{target, next});
         listed.push_back(item.cell);
         ++added;
       }

@@ -126,7 +126,15 @@ bool MapCopyGrid::SetCell(Map& map, const LatticeCell& cell, const CellEvidence&
 void MapCopyGrid::Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments,
                              int threads) {
   if (views.size() != increments.size()) throw std::invalid_argument("Accumulate: one increment list per view");
-  RequireDistinctLeaves(*this, views, nodes_.size());
+  // Only leaves can be written, each once (a copy taken at birth would not see a parent's write).
+  std::vector<char> seen(nodes_.size(), 0);
+  for (const View& v : views) {
+    const NodeId leaf = v.leaf();
+    if (!IsNode(leaf) || children(leaf) != 0 || seen[leaf]) {
+      throw std::invalid_argument("Accumulate: node " + std::to_string(leaf) + " is not a distinct leaf");
+    }
+    seen[leaf] = 1;
+  }
   // The shared bounds grow as AncestryGrid's do; then every particle writes its own map only.
   for (const CellIncrements& inc : increments) {
     if (inc.size() == 0) continue;

@@ -18,7 +18,6 @@
 
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -122,22 +121,13 @@ class CellIncrementSums {
   std::vector<CellIncrements::Item> items_;
 };
 
-/// Throws std::invalid_argument unless every view's leaf is a node of `grid` without children and
-/// no leaf appears twice (the precondition of the grids' Accumulate).
-template <typename Grid>
-void RequireDistinctLeaves(const Grid& grid, const std::vector<typename Grid::View>& views, std::size_t node_slots) {
-  std::vector<char> seen(node_slots, 0);
-  for (const auto& v : views) {
-    const NodeId leaf = v.leaf();
-    if (!grid.IsNode(leaf) || grid.children(leaf) != 0 || seen[leaf]) {
-      throw std::invalid_argument("Accumulate: node " + std::to_string(leaf) + " is not a distinct leaf");
-    }
-    seen[leaf] = 1;
-  }
-}
-
 class AncestryGrid {
  public:
+  /// A write to a node shows in the view of each of its descendants that has no entry of its own in
+  /// the cell, so a scan common to all of a node's children can go into the node once (MapCopyGrid,
+  /// whose children hold copies, has false).
+  static constexpr bool kChildrenSeeWrites = true;
+
   /// @param resolution  cell size in metres (> 0; throws std::invalid_argument otherwise).
   explicit AncestryGrid(double resolution);
 
@@ -154,6 +144,8 @@ class AncestryGrid {
   NodeId parent(NodeId node) const { return nodes_[node].parent; }
   std::size_t children(NodeId node) const { return nodes_[node].children; }
   bool IsNode(NodeId node) const { return node < nodes_.size() && nodes_[node].in_use; }
+  /// How many cells `node` has an entry in.
+  std::size_t cell_count(NodeId node) const { return nodes_[node].CellCount(); }
 
   /// Keeps exactly the ancestries of `particles` (distinct leaves): every node that is not an
   /// ancestor-or-self of one of them is removed with all its grid entries, and every node with a
@@ -186,11 +178,13 @@ class AncestryGrid {
   /// The entry of the nearest ancestor-or-self of view.leaf() that observed `cell`, or nullptr.
   const CellEvidence* Find(const View& view, const LatticeCell& cell) const;
 
-  /// One scan into several particles' maps: for every k and every cell of increments[k], the leaf
-  /// views[k].leaf() gets Find(views[k], cell) + the increment. The leaves must be distinct leaves
-  /// (no leaf is then another's ancestor, so no particle reads what another writes). Runs on up to
-  /// `threads` threads, stripe by stripe of cells; the result, cell lists included, does not depend
-  /// on the thread count.
+  /// One scan into several particles' maps: for every k and every cell of increments[k], the node
+  /// views[k].leaf() gets Find(views[k], cell) + the increment. The nodes must be distinct and none
+  /// an ancestor of another, so that no view reads what another writes; usually they are the
+  /// particles' leaves, but a node whose children all take the same increments can take them for
+  /// them (kChildrenSeeWrites). Runs on up to `threads` threads, stripe by stripe of cells; the
+  /// result, cell lists included, does not depend on the thread count.
+  /// @throws std::invalid_argument when a node is missing, repeated or another's ancestor.
   void Accumulate(const std::vector<View>& views, const std::vector<CellIncrements>& increments, int threads);
 
   /// The lattice box that holds every entry: cells [min, min + size). Empty (size 0) before any write.

@@ -11,13 +11,15 @@
 //   3. weight: the DP-SLAM 2.0 penetration likelihood of a subset of the beams at the refined pose;
 //   4. resampling (systematic) when the effective sample size falls below a fraction of N; each
 //      drawn particle becomes a new leaf of the ancestry tree;
-//   5. map update: every particle inserts the scan into its own leaf; the tree is pruned.
+//   5. map update: the tree is pruned, and every particle inserts the scan into its own leaf
+//      (copies of one particle, which resampling just drew, insert it once into their parent).
 //
 // The filter is a template over its map store so that the O(P B) claim can be measured: `Grid` is
 // AncestryGrid (DP-SLAM's shared grid; `DpSlamFilter`) or a store that copies a map per particle
 // (the baseline of bench/), with everything else shared. A Grid provides resolution(), WorldToCell,
 // AddRoot, AddChild, Prune, Write, MakeView -> Grid::View, Find(view, cell), bounds_min/size,
-// node_count, entry_count and MemoryBytes with AncestryGrid's meaning. The member definitions are in
+// node_count, entry_count, MemoryBytes and kChildrenSeeWrites (when true, also parent, children and
+// cell_count) with AncestryGrid's meaning. The member definitions are in
 // dpslam_filter_impl.h, instantiated for AncestryGrid in dpslam_filter.cpp.
 #pragma once
 
@@ -135,6 +137,9 @@ class BasicDpSlamFilter {
   std::size_t particle_count() const { return particles_.size(); }
   const Grid& grid() const { return grid_; }
   std::size_t resamplings() const { return resamplings_; }
+  /// Particle insertions saved by copies of one particle taking a scan once, through their parent
+  /// (AddScan step 5); counted since the filter was made or its state loaded.
+  std::size_t shared_insertions() const { return shared_insertions_; }
   double last_effective_sample_size() const { return last_ess_; }
 
  private:
@@ -204,6 +209,14 @@ class BasicDpSlamFilter {
   // What the scan adds to a particle's map at `base` (traced without the map, so it runs in
   // parallel); the grid's Accumulate adds it to each particle's view.
   CellIncrements ScanIncrements(const Pose2D& base, const LaserScan& scan, const Pose2D& mount) const;
+  // A node the scan goes into, and the particle whose pose it is traced from.
+  struct Insertion {
+    NodeId node;
+    std::size_t particle;
+  };
+  // Where this step's scan goes: each particle's leaf, except that copies of one particle share
+  // their parent (when the grid shows a parent's writes to its children).
+  std::vector<Insertion> Insertions() const;
   ScanUse Use() const { return {options_.max_usable_range, options_.no_return_clear_distance}; }
   int Threads() const;
   Scratch& ThreadScratch() const;
@@ -221,6 +234,7 @@ class BasicDpSlamFilter {
   bool initialized_ = false;
   Pose2D last_odom_;
   std::size_t resamplings_ = 0;
+  std::size_t shared_insertions_ = 0;
   std::size_t scans_processed_ = 0;
   double last_ess_ = 0.0;
 };

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace sar_slam::core {
 
@@ -364,18 +365,55 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   nodes = grid_.Prune(nodes);
   for (std::size_t i = 0; i < particles_.size(); ++i) particles_[i].node = nodes[i];
   // 6. Each particle's map takes the scan: the increments are traced in parallel, then added to the
-  //    particles' leaves (in parallel by stripes of cells).
-  std::vector<CellIncrements> increments(particles_.size());
+  //    particles' maps (in parallel by stripes of cells), once per insertion node.
+  const std::vector<Insertion> insertions = Insertions();
+  std::vector<CellIncrements> increments(insertions.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int i = 0; i < count; ++i) {
-    const Particle& p = particles_[static_cast<std::size_t>(i)];
-    increments[static_cast<std::size_t>(i)] = ScanIncrements(p.pose, scan, mount);
+  for (int i = 0; i < static_cast<int>(insertions.size()); ++i) {
+    const Insertion& insertion = insertions[static_cast<std::size_t>(i)];
+    increments[static_cast<std::size_t>(i)] = ScanIncrements(particles_[insertion.particle].pose, scan, mount);
   }
   std::vector<typename Grid::View> views;
-  for (const Particle& p : particles_) views.push_back(grid_.MakeView(p.node));
+  for (const Insertion& insertion : insertions) views.push_back(grid_.MakeView(insertion.node));
   grid_.Accumulate(views, increments, threads);
+  shared_insertions_ += particles_.size() - insertions.size();
   last_odom_ = odom_pose;
   ++scans_processed_;
+}
+
+template <typename Grid>
+std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>::Insertions() const {
+  std::vector<Insertion> out;
+  // Where every child of a node is a particle with an empty leaf and all have one pose (the copies
+  // resampling drew from one particle), the scan the children would each take goes into the node:
+  // they see it there, as they would in their own entries, and it is traced and stored once.
+  std::vector<std::size_t> shared;  // the particles that insert through their parent
+  if constexpr (Grid::kChildrenSeeWrites) {
+    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its particles
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const NodeId parent = grid_.parent(particles_[i].node);
+      if (parent != kNoNode && grid_.cell_count(particles_[i].node) == 0) below[parent].push_back(i);
+    }
+    for (const auto& [parent, members] : below) {
+      const Pose2D& pose = particles_[members.front()].pose;
+      const bool copies = members.size() >= 2 && members.size() == grid_.children(parent) &&
+                          std::all_of(members.begin(), members.end(), [&](std::size_t i) {
+                            const Pose2D& q = particles_[i].pose;
+                            return q.x == pose.x && q.y == pose.y && q.theta == pose.theta;
+                          });
+      if (copies) {
+        out.push_back({parent, members.front()});
+        shared.insert(shared.end(), members.begin(), members.end());
+      }
+    }
+    // The groups in particle order, so that the result does not depend on the hash table's.
+    std::sort(out.begin(), out.end(), [](const Insertion& a, const Insertion& b) { return a.particle < b.particle; });
+    std::sort(shared.begin(), shared.end());
+  }
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (!std::binary_search(shared.begin(), shared.end(), i)) out.push_back({particles_[i].node, i});
+  }
+  return out;
 }
 
 template <typename Grid>

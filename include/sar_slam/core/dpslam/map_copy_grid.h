@@ -23,6 +23,9 @@ namespace sar_slam::core {
 
 class MapCopyGrid {
  public:
+  /// A child's map is a copy taken at its birth: a later write to its parent does not reach it.
+  static constexpr bool kChildrenSeeWrites = false;
+
   /// @param resolution  cell size in metres (> 0; throws std::invalid_argument otherwise).
   explicit MapCopyGrid(double resolution);
 
