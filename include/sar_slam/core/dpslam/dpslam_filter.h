@@ -138,7 +138,7 @@ class BasicDpSlamFilter {
   const Grid& grid() const { return grid_; }
   std::size_t resamplings() const { return resamplings_; }
   /// Particle insertions saved by copies of one particle taking a scan once, through their parent
-  /// (AddScan step 5); counted since the filter was made or its state loaded.
+  /// (the map update); counted since the filter was made or its state loaded.
   std::size_t shared_insertions() const { return shared_insertions_; }
   double last_effective_sample_size() const { return last_ess_; }
 

@@ -383,13 +383,14 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
 
 template <typename Grid>
 std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>::Insertions() const {
-  std::vector<Insertion> out;
   // Where every child of a node is a particle with an empty leaf and all have one pose (the copies
   // resampling drew from one particle), the scan the children would each take goes into the node:
   // they see it there, as they would in their own entries, and it is traced and stored once.
-  std::vector<std::size_t> shared;  // the particles that insert through their parent
+  std::vector<Insertion> into;
+  for (std::size_t i = 0; i < particles_.size(); ++i) into.push_back({particles_[i].node, i});
+  std::vector<char> covered(particles_.size(), 0);  // a copy whose group's first member inserts
   if constexpr (Grid::kChildrenSeeWrites) {
-    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its particles
+    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its particles, in order
     for (std::size_t i = 0; i < particles_.size(); ++i) {
       const NodeId parent = grid_.parent(particles_[i].node);
       if (parent != kNoNode && grid_.cell_count(particles_[i].node) == 0) below[parent].push_back(i);
@@ -401,17 +402,14 @@ std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>
                             const Pose2D& q = particles_[i].pose;
                             return q.x == pose.x && q.y == pose.y && q.theta == pose.theta;
                           });
-      if (copies) {
-        out.push_back({parent, members.front()});
-        shared.insert(shared.end(), members.begin(), members.end());
-      }
+      if (!copies) continue;
+      into[members.front()].node = parent;
+      for (std::size_t k = 1; k < members.size(); ++k) covered[members[k]] = 1;
     }
-    // The groups in particle order, so that the result does not depend on the hash table's.
-    std::sort(out.begin(), out.end(), [](const Insertion& a, const Insertion& b) { return a.particle < b.particle; });
-    std::sort(shared.begin(), shared.end());
   }
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    if (!std::binary_search(shared.begin(), shared.end(), i)) out.push_back({particles_[i].node, i});
+  std::vector<Insertion> out;  // in particle order
+  for (std::size_t i = 0; i < into.size(); ++i) {
+    if (!covered[i]) out.push_back(into[i]);
   }
   return out;
 }
