@@ -101,6 +101,7 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"submaps\": " << r.submaps << ",\n"
       << "  \"resamplings\": " << r.resamplings << ",\n"
       << "  \"shared_insertions\": " << r.shared_insertions << ",\n"
+      << "  \"shared_proposals\": " << r.shared_proposals << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -189,6 +190,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       report.submaps = dpslam->submaps().size();
       report.resamplings = dpslam->filter().resamplings();
       report.shared_insertions = dpslam->filter().shared_insertions();
+      report.shared_proposals = dpslam->filter().shared_proposals();
     }
 
     std::vector<Eigen::Vector2d> endpoints;

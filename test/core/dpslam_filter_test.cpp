@@ -114,25 +114,29 @@ TEST(DpSlamFilter, SameSeedSameTrajectory) {
 }
 
 // The particles' steps run on several threads; their number changes nothing, not even the bytes of
-// the state file (the grid's cell lists included).
+// the state file (the grid's cell lists included), whichever pose the climbs start from.
 TEST(DpSlamFilter, ThreadCountChangesNothing) {
   DriveOptions drive;
   const std::vector<DriveFrame> frames = DriftingOfficeLoop(2, 90, &drive);
-  std::string first_state;
-  for (const int threads : {1, 2, 3}) {
-    DpSlamOptions options;
-    options.particles = 8;
-    options.resample_fraction = 0.9;
-    options.threads = threads;
-    DpSlamFilter filter(options, 4);
-    for (std::size_t i = 0; i < frames.size(); i += 3) filter.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
-    EXPECT_GT(filter.resamplings(), 2u);
-    std::stringstream state;
-    ASSERT_TRUE(filter.SaveState(state).ok());
-    if (threads == 1) {
-      first_state = state.str();
-    } else {
-      EXPECT_EQ(state.str(), first_state) << threads << " threads";
+  for (const bool from_prediction : {false, true}) {
+    std::string first_state;
+    for (const int threads : {1, 2, 3}) {
+      DpSlamOptions options;
+      options.particles = 8;
+      options.resample_fraction = 0.9;
+      options.threads = threads;
+      options.matcher.climb_from_prediction = from_prediction;
+      DpSlamFilter filter(options, 4);
+      for (std::size_t i = 0; i < frames.size(); i += 3) filter.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+      EXPECT_GT(filter.resamplings(), 2u);
+      EXPECT_EQ(filter.shared_proposals() > 0, from_prediction);
+      std::stringstream state;
+      ASSERT_TRUE(filter.SaveState(state).ok());
+      if (threads == 1) {
+        first_state = state.str();
+      } else {
+        EXPECT_EQ(state.str(), first_state) << threads << " threads, from the prediction: " << from_prediction;
+      }
     }
   }
 }
@@ -141,12 +145,13 @@ TEST(DpSlamFilter, ThreadCountChangesNothing) {
 // holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
 // random engine). The restored filter is built with another seed on purpose: the seed must come
 // from the file.
-TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
+void LoadedStateContinuesExactly(bool from_prediction) {
   DriveOptions drive;
   const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 120, &drive);
   DpSlamOptions options;
   options.particles = 6;
   options.resample_fraction = 0.9;  // resample often, so the tree branches and merges
+  options.matcher.climb_from_prediction = from_prediction;
   DpSlamFilter uninterrupted(options, 11), first_half(options, 11);
   std::stringstream state;
   for (std::size_t i = 0; i < frames.size(); i += 3) {
@@ -163,6 +168,7 @@ TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
   EXPECT_EQ(resumed.scans_processed(), first_half.scans_processed());
   for (std::size_t i = 60; i < frames.size(); i += 3) resumed.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
   EXPECT_GT(uninterrupted.resamplings(), 2u);
+  EXPECT_EQ(uninterrupted.shared_proposals() > 0, from_prediction);
   const Trajectory2D a = uninterrupted.BestTrajectory(), b = resumed.BestTrajectory();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -174,6 +180,13 @@ TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
   EXPECT_EQ(uninterrupted.grid().entry_count(), resumed.grid().entry_count());
   const MapData ma = uninterrupted.BestMap(), mb = resumed.BestMap();
   EXPECT_EQ(ma.cells, mb.cells);
+}
+
+TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
+  for (const bool from_prediction : {false, true}) {
+    SCOPED_TRACE(from_prediction ? "climb from the prediction" : "climb from a motion sample");
+    LoadedStateContinuesExactly(from_prediction);
+  }
 }
 
 TEST(DpSlamFilter, BadStateFilesAreRefusedAndLeaveTheFilterUnchanged) {

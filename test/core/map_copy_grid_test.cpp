@@ -128,7 +128,9 @@ TEST(MapCopyGrid, RandomHistoriesMatchTheAncestryGridCellForCell) {
 
 // Same seed, same scans: the filter over either store draws the same samples, matches and weights
 // against the same evidence, and resamples identically, so trajectory and map are equal bit for bit.
-// This is what makes bench/dpslam_scaling.sh compare the stores' cost and nothing else.
+// This is what makes bench/dpslam_scaling.sh compare the stores' cost and nothing else. With the
+// climb from the prediction, the shared store also climbs and weighs once for copies of one
+// particle, which the copying store cannot tell apart: the results must still be the same.
 TEST(MapCopyGrid, FilterOverEitherStoreGivesTheIdenticalTrajectoryAndMap) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
@@ -137,37 +139,47 @@ TEST(MapCopyGrid, FilterOverEitherStoreGivesTheIdenticalTrajectoryAndMap) {
   drive.seed = 3;
   std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
   frames.resize(std::min<std::size_t>(frames.size(), 150));
-  DpSlamOptions options;
-  options.particles = 6;
-  DpSlamFilter shared(options, 11);
-  MapCopyDpSlamFilter copies(options, 11);
-  for (std::size_t i = 0; i < frames.size(); i += 3) {
-    shared.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
-    copies.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+  for (const bool from_prediction : {false, true}) {
+    SCOPED_TRACE(from_prediction ? "climb from the prediction" : "climb from a motion sample");
+    DpSlamOptions options;
+    options.particles = 6;
+    options.matcher.climb_from_prediction = from_prediction;
+    DpSlamFilter shared(options, 11);
+    MapCopyDpSlamFilter copies(options, 11);
+    for (std::size_t i = 0; i < frames.size(); i += 3) {
+      shared.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+      copies.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+    }
+    ASSERT_GT(shared.resamplings(), 0u) << "the drive must exercise resampling (AddChild copies)";
+    // The shared store inserts a scan once for copies of one particle; the copying store cannot.
+    EXPECT_GT(shared.shared_insertions(), 0u);
+    EXPECT_EQ(copies.shared_insertions(), 0u);
+    if (from_prediction) {
+      EXPECT_GT(shared.shared_proposals(), 0u);
+    } else {
+      EXPECT_EQ(shared.shared_proposals(), 0u);
+    }
+    EXPECT_EQ(copies.shared_proposals(), 0u);
+    EXPECT_EQ(copies.resamplings(), shared.resamplings());
+    const Trajectory2D ts = shared.BestTrajectory(), tc = copies.BestTrajectory();
+    ASSERT_EQ(tc.size(), ts.size());
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      EXPECT_EQ(tc[i].stamp, ts[i].stamp) << "scan " << i;
+      EXPECT_EQ(tc[i].pose.x, ts[i].pose.x) << "scan " << i;
+      EXPECT_EQ(tc[i].pose.y, ts[i].pose.y) << "scan " << i;
+      EXPECT_EQ(tc[i].pose.theta, ts[i].pose.theta) << "scan " << i;
+    }
+    const std::vector<WeightedPose> ps = shared.Particles(), pc = copies.Particles();
+    ASSERT_EQ(pc.size(), ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(pc[i].weight, ps[i].weight) << "particle " << i;
+    const MapData ms = shared.BestMap(), mc = copies.BestMap();
+    EXPECT_EQ(mc.width, ms.width);
+    EXPECT_EQ(mc.height, ms.height);
+    EXPECT_EQ(mc.origin, ms.origin);
+    EXPECT_TRUE(mc.cells == ms.cells);
+    EXPECT_EQ(copies.grid().node_count(), static_cast<std::size_t>(options.particles));
+    EXPECT_EQ(copies.grid().CheckInvariants(), "");
   }
-  ASSERT_GT(shared.resamplings(), 0u) << "the drive must exercise resampling (AddChild copies)";
-  // The shared store inserts a scan once for copies of one particle; the copying store cannot.
-  EXPECT_GT(shared.shared_insertions(), 0u);
-  EXPECT_EQ(copies.shared_insertions(), 0u);
-  EXPECT_EQ(copies.resamplings(), shared.resamplings());
-  const Trajectory2D ts = shared.BestTrajectory(), tc = copies.BestTrajectory();
-  ASSERT_EQ(tc.size(), ts.size());
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    EXPECT_EQ(tc[i].stamp, ts[i].stamp) << "scan " << i;
-    EXPECT_EQ(tc[i].pose.x, ts[i].pose.x) << "scan " << i;
-    EXPECT_EQ(tc[i].pose.y, ts[i].pose.y) << "scan " << i;
-    EXPECT_EQ(tc[i].pose.theta, ts[i].pose.theta) << "scan " << i;
-  }
-  const std::vector<WeightedPose> ps = shared.Particles(), pc = copies.Particles();
-  ASSERT_EQ(pc.size(), ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(pc[i].weight, ps[i].weight) << "particle " << i;
-  const MapData ms = shared.BestMap(), mc = copies.BestMap();
-  EXPECT_EQ(mc.width, ms.width);
-  EXPECT_EQ(mc.height, ms.height);
-  EXPECT_EQ(mc.origin, ms.origin);
-  EXPECT_TRUE(mc.cells == ms.cells);
-  EXPECT_EQ(copies.grid().node_count(), static_cast<std::size_t>(options.particles));
-  EXPECT_EQ(copies.grid().CheckInvariants(), "");
 }
 
 }  // namespace

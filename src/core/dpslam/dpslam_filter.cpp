@@ -25,6 +25,8 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
                   "log field of an endpoint far from every obstacle (motion_prior)")
           .Bool("sample_posterior", &O::sample_posterior,
                 "draw each particle from the Gaussian around the top of its posterior (motion_prior)")
+          .Bool("climb_from_prediction", &O::climb_from_prediction,
+                "start the climb from the prediction, not a motion sample; copies climb once (sample_posterior)")
           .Double("proposal_sharpness", &O::proposal_sharpness, Range::Closed(1.0, 1000.0),
                   "factor on the scan's curvature in that Gaussian's covariance (sample_posterior)");
   return schema;
@@ -190,6 +192,8 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   last_odom_ = last_odom;
   local_pose_ = local_pose;
   resamplings_ = resamplings;
+  shared_insertions_ = 0;  // statistics of this run, not of the state
+  shared_proposals_ = 0;
   scans_processed_ = scans;
   last_ess_ = ess;
   local_matcher_ = std::move(local_matcher);

@@ -5,10 +5,13 @@
 // lets a filter keep the loop with tens of particles instead of thousands).
 //
 // One step per scan:
-//   1. motion: each particle samples its pose from the odometry step (odometry motion model);
+//   1. motion: each particle samples its pose from the odometry step (odometry motion model), or
+//      with matcher.climb_from_prediction starts from its prediction;
 //   2. proposal: hill climbing on an endpoint score (how well the beam ends fall on cells that stop
-//      beams in the particle's map) refines the pose;
-//   3. weight: the DP-SLAM 2.0 penetration likelihood of a subset of the beams at the refined pose;
+//      beams in the particle's map) plus the motion prior refines the pose, and the particle is
+//      drawn from the Gaussian around the top (from the prediction, copies of one particle, which
+//      share pose and map, climb once);
+//   3. weight: the DP-SLAM 2.0 penetration likelihood of a subset of the beams at the top;
 //   4. resampling (systematic) when the effective sample size falls below a fraction of N; each
 //      drawn particle becomes a new leaf of the ancestry tree;
 //   5. map update: the tree is pruned, and every particle inserts the scan into its own leaf
@@ -60,6 +63,11 @@ struct ScanMatcherOptions {
   /// of the climb (GMapping's improved proposal), not the top itself: along a corridor, where the
   /// scan says nothing, the particles keep the odometry's spread, and a loop can pick the right one.
   bool sample_posterior = true;
+  /// With sample_posterior: start the climb from the particle's prediction instead of a sample of
+  /// the motion model (GMapping's choice). Copies of one particle then climb and weigh once, and
+  /// the climbs are shorter: 0.91x the CPU at 30 particles. Over seeds 0-9 of intel and aces the
+  /// errors were the same within their spread, but the seeds differ (BENCHMARKS.md), so off.
+  bool climb_from_prediction = false;
   /// The scan's curvature is multiplied by this in that Gaussian's covariance: 1 draws from the
   /// tempered posterior the climb maximises; more draws closer to its top across the walls while
   /// leaving the odometry's spread along them. 20 was the best of 1, 6, 20 and no sampling at all
@@ -140,6 +148,9 @@ class BasicDpSlamFilter {
   /// Particle insertions saved by copies of one particle taking a scan once, through their parent
   /// (the map update); counted since the filter was made or its state loaded.
   std::size_t shared_insertions() const { return shared_insertions_; }
+  /// Particle proposals (climb, covariance, weight) saved by copies of one particle taking one
+  /// computation; counted like shared_insertions().
+  std::size_t shared_proposals() const { return shared_proposals_; }
   double last_effective_sample_size() const { return last_ess_; }
 
  private:
@@ -217,6 +228,9 @@ class BasicDpSlamFilter {
   // Where this step's scan goes: each particle's leaf, except that copies of one particle share
   // their parent (when the grid shows a parent's writes to its children).
   std::vector<Insertion> Insertions() const;
+  // For each particle, the particle whose proposal and weight it takes (itself, or the first of its
+  // copies: same pose, same map).
+  std::vector<std::size_t> ProposalSources() const;
   ScanUse Use() const { return {options_.max_usable_range, options_.no_return_clear_distance}; }
   int Threads() const;
   Scratch& ThreadScratch() const;
@@ -235,6 +249,7 @@ class BasicDpSlamFilter {
   Pose2D last_odom_;
   std::size_t resamplings_ = 0;
   std::size_t shared_insertions_ = 0;
+  std::size_t shared_proposals_ = 0;
   std::size_t scans_processed_ = 0;
   double last_ess_ = 0.0;
 };

@@ -308,31 +308,49 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   std::vector<MotionPrior> priors;
   std::vector<Eigen::Vector3d> posterior_noise;  // standard normal draws for sample_posterior
   std::normal_distribution<double> standard_normal;
+  //    With matcher.climb_from_prediction the climb starts from the prediction itself instead (the
+  //    motion model enters through the prior alone, as in GMapping's improved proposal): then
+  //    copies resampling drew from one particle, which share their pose and map, share one climb,
+  //    covariance and weight, and only their draws around the top differ.
+  const bool from_prediction = sample_posterior && options_.matcher.climb_from_prediction;
   for (Particle& p : particles_) {
     priors.push_back(PriorOf(p.pose, increment, step_covariance));
-    p.pose = motion_.Sample(p.pose, local_previous, local_pose_, rng_);
+    p.pose = from_prediction ? priors.back().mean : motion_.Sample(p.pose, local_previous, local_pose_, rng_);
     if (sample_posterior) {
       const double u = standard_normal(rng_), v = standard_normal(rng_), w = standard_normal(rng_);
       posterior_noise.emplace_back(u, v, w);
     }
   }
-  // 3. Proposal and weight, each particle against its own view of the map (read only here).
+  // 3. Proposal and weight, each particle against its own view of the map (read only here), once
+  //    per group of copies.
   const int count = static_cast<int>(particles_.size());
   const int threads = Threads();
   const std::vector<Eigen::Vector2d> points = MatchPoints(scan);
+  const std::vector<std::size_t> computes = from_prediction ? ProposalSources() : std::vector<std::size_t>();
+  std::vector<Pose2D> tops(particles_.size());
+  std::vector<Eigen::Matrix3d> covariances(particles_.size());
+  std::vector<double> log_likelihoods(particles_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < count; ++i) {
-    Particle& p = particles_[static_cast<std::size_t>(i)];
-    const typename Grid::View view = grid_.MakeView(p.node);
     const std::size_t k = static_cast<std::size_t>(i);
-    Eigen::Matrix3d covariance;
+    if (!computes.empty() && computes[k] != k) continue;
+    const Particle& p = particles_[k];
+    const typename Grid::View view = grid_.MakeView(p.node);
+    tops[k] = p.pose;
     if (options_.matcher.enabled) {
-      p.pose = Match(view, p.pose, points, mount, priors[k], sample_posterior ? &covariance : nullptr);
+      tops[k] = Match(view, p.pose, points, mount, priors[k], sample_posterior ? &covariances[k] : nullptr);
     }
     // The weight is the scan's likelihood at the top; the particle is then drawn around it.
-    p.log_weight += Weight(view, p.pose, scan, mount) / options_.weight_gain;
+    log_likelihoods[k] = Weight(view, tops[k], scan, mount) / options_.weight_gain;
+  }
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const std::size_t from = computes.empty() ? k : computes[k];
+    if (from != k) ++shared_proposals_;
+    Particle& p = particles_[k];
+    p.pose = tops[from];
+    p.log_weight += log_likelihoods[from];
     if (sample_posterior) {
-      const Eigen::Vector3d d = Eigen::LLT<Eigen::Matrix3d>(covariance).matrixL() * posterior_noise[k];
+      const Eigen::Vector3d d = Eigen::LLT<Eigen::Matrix3d>(covariances[from]).matrixL() * posterior_noise[k];
       p.pose = Pose2D(p.pose.x + d.x(), p.pose.y + d.y(), NormalizeAngle(p.pose.theta + d.z()));
     }
   }
@@ -412,6 +430,33 @@ std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>
     if (!covered[i]) out.push_back(into[i]);
   }
   return out;
+}
+
+template <typename Grid>
+std::vector<std::size_t> BasicDpSlamFilter<Grid>::ProposalSources() const {
+  // Particles with one pose whose leaves are empty children of one node see the same map: the
+  // first of them computes for all. A grid whose children hold copies cannot tell, and computes
+  // each; the result is the same.
+  std::vector<std::size_t> source(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) source[i] = i;
+  if constexpr (Grid::kChildrenSeeWrites) {
+    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its empty particles
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const NodeId parent = grid_.parent(particles_[i].node);
+      if (parent == kNoNode || grid_.cell_count(particles_[i].node) != 0) continue;
+      std::vector<std::size_t>& group = below[parent];
+      const Pose2D& q = particles_[i].pose;
+      for (std::size_t j : group) {
+        const Pose2D& r = particles_[j].pose;
+        if (q.x == r.x && q.y == r.y && q.theta == r.theta) {
+          source[i] = j;
+          break;
+        }
+      }
+      if (source[i] == i) group.push_back(i);
+    }
+  }
+  return source;
 }
 
 template <typename Grid>
