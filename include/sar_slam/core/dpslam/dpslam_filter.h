@@ -228,9 +228,9 @@ class BasicDpSlamFilter {
   // Where this step's scan goes: each particle's leaf, except that copies of one particle share
   // their parent (when the grid shows a parent's writes to its children).
   std::vector<Insertion> Insertions() const;
-  // For each particle, the particle whose proposal and weight it takes (itself, or the first of its
-  // copies: same pose, same map).
-  std::vector<std::size_t> ProposalSources() const;
+  // For each particle, the first particle of its copy group (same pose, same map: empty leaves
+  // below one node), itself when it has no copy; the first computes the group's proposal and weight.
+  std::vector<std::size_t> CopyGroups() const;
   ScanUse Use() const { return {options_.max_usable_range, options_.no_return_clear_distance}; }
   int Threads() const;
   Scratch& ThreadScratch() const;

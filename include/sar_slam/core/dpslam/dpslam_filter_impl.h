@@ -326,7 +326,7 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   const int count = static_cast<int>(particles_.size());
   const int threads = Threads();
   const std::vector<Eigen::Vector2d> points = MatchPoints(scan);
-  const std::vector<std::size_t> computes = from_prediction ? ProposalSources() : std::vector<std::size_t>();
+  const std::vector<std::size_t> computes = from_prediction ? CopyGroups() : std::vector<std::size_t>();
   std::vector<Pose2D> tops(particles_.size());
   std::vector<Eigen::Matrix3d> covariances(particles_.size());
   std::vector<double> log_likelihoods(particles_.size());
@@ -401,62 +401,51 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
 
 template <typename Grid>
 std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>::Insertions() const {
-  // Where every child of a node is a particle with an empty leaf and all have one pose (the copies
-  // resampling drew from one particle), the scan the children would each take goes into the node:
-  // they see it there, as they would in their own entries, and it is traced and stored once.
-  std::vector<Insertion> into;
-  for (std::size_t i = 0; i < particles_.size(); ++i) into.push_back({particles_[i].node, i});
-  std::vector<char> covered(particles_.size(), 0);  // a copy whose group's first member inserts
-  if constexpr (Grid::kChildrenSeeWrites) {
-    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its particles, in order
-    for (std::size_t i = 0; i < particles_.size(); ++i) {
-      const NodeId parent = grid_.parent(particles_[i].node);
-      if (parent != kNoNode && grid_.cell_count(particles_[i].node) == 0) below[parent].push_back(i);
-    }
-    for (const auto& [parent, members] : below) {
-      const Pose2D& pose = particles_[members.front()].pose;
-      const bool copies = members.size() >= 2 && members.size() == grid_.children(parent) &&
-                          std::all_of(members.begin(), members.end(), [&](std::size_t i) {
-                            const Pose2D& q = particles_[i].pose;
-                            return q.x == pose.x && q.y == pose.y && q.theta == pose.theta;
-                          });
-      if (!copies) continue;
-      into[members.front()].node = parent;
-      for (std::size_t k = 1; k < members.size(); ++k) covered[members[k]] = 1;
-    }
-  }
+  // Where every child of a node is one copy group (the copies resampling drew from one particle),
+  // the scan the children would each take goes into the node: they see it there, as they would in
+  // their own entries, and it is traced and stored once by the group's first member.
+  const std::vector<std::size_t> copy_of = CopyGroups();
+  std::vector<std::size_t> members(particles_.size(), 0);
+  for (std::size_t first : copy_of) ++members[first];
   std::vector<Insertion> out;  // in particle order
-  for (std::size_t i = 0; i < into.size(); ++i) {
-    if (!covered[i]) out.push_back(into[i]);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const NodeId leaf = particles_[i].node;
+    if (copy_of[i] != i) {
+      const NodeId parent = grid_.parent(leaf);
+      if (members[copy_of[i]] != grid_.children(parent)) out.push_back({leaf, i});
+    } else if (members[i] >= 2 && members[i] == grid_.children(grid_.parent(leaf))) {
+      out.push_back({grid_.parent(leaf), i});
+    } else {
+      out.push_back({leaf, i});
+    }
   }
   return out;
 }
 
 template <typename Grid>
-std::vector<std::size_t> BasicDpSlamFilter<Grid>::ProposalSources() const {
-  // Particles with one pose whose leaves are empty children of one node see the same map: the
-  // first of them computes for all. A grid whose children hold copies cannot tell, and computes
-  // each; the result is the same.
-  std::vector<std::size_t> source(particles_.size());
-  for (std::size_t i = 0; i < particles_.size(); ++i) source[i] = i;
+std::vector<std::size_t> BasicDpSlamFilter<Grid>::CopyGroups() const {
+  // Particles with one pose whose leaves are empty children of one node see the same map. A grid
+  // whose children hold copies cannot tell: there each particle is its own group.
+  std::vector<std::size_t> first(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) first[i] = i;
   if constexpr (Grid::kChildrenSeeWrites) {
-    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its empty particles
+    std::unordered_map<NodeId, std::vector<std::size_t>> below;  // parent -> its groups' first members
     for (std::size_t i = 0; i < particles_.size(); ++i) {
       const NodeId parent = grid_.parent(particles_[i].node);
       if (parent == kNoNode || grid_.cell_count(particles_[i].node) != 0) continue;
-      std::vector<std::size_t>& group = below[parent];
+      std::vector<std::size_t>& groups = below[parent];
       const Pose2D& q = particles_[i].pose;
-      for (std::size_t j : group) {
+      for (std::size_t j : groups) {
         const Pose2D& r = particles_[j].pose;
         if (q.x == r.x && q.y == r.y && q.theta == r.theta) {
-          source[i] = j;
+          first[i] = j;
           break;
         }
       }
-      if (source[i] == i) group.push_back(i);
+      if (first[i] == i) groups.push_back(i);
     }
   }
-  return source;
+  return first;
 }
 
 template <typename Grid>
