@@ -404,19 +404,23 @@ std::vector<typename BasicDpSlamFilter<Grid>::Insertion> BasicDpSlamFilter<Grid>
   // Where every child of a node is one copy group (the copies resampling drew from one particle),
   // the scan the children would each take goes into the node: they see it there, as they would in
   // their own entries, and it is traced and stored once by the group's first member.
-  const std::vector<std::size_t> copy_of = CopyGroups();
-  std::vector<std::size_t> members(particles_.size(), 0);
-  for (std::size_t first : copy_of) ++members[first];
   std::vector<Insertion> out;  // in particle order
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const NodeId leaf = particles_[i].node;
-    if (copy_of[i] != i) {
-      const NodeId parent = grid_.parent(leaf);
-      if (members[copy_of[i]] != grid_.children(parent)) out.push_back({leaf, i});
-    } else if (members[i] >= 2 && members[i] == grid_.children(grid_.parent(leaf))) {
-      out.push_back({grid_.parent(leaf), i});
-    } else {
-      out.push_back({leaf, i});
+  if constexpr (!Grid::kChildrenSeeWrites) {
+    for (std::size_t i = 0; i < particles_.size(); ++i) out.push_back({particles_[i].node, i});
+  } else {
+    const std::vector<std::size_t> copy_of = CopyGroups();
+    std::vector<std::size_t> members(particles_.size(), 0);
+    for (std::size_t first : copy_of) ++members[first];
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const NodeId leaf = particles_[i].node;
+      const std::size_t first = copy_of[i];
+      // A group is only ever formed below a parent (CopyGroups), so the parent exists here.
+      const bool whole_family = members[first] >= 2 && members[first] == grid_.children(grid_.parent(leaf));
+      if (!whole_family) {
+        out.push_back({leaf, i});
+      } else if (first == i) {
+        out.push_back({grid_.parent(leaf), i});
+      }
     }
   }
   return out;
