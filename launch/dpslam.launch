@@ -24,6 +24,9 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <node pkg="sar_slam" type="dpslam_node" name="dpslam" output="screen" required="true">
+    <!-- OpenMP threads sleep between the filter's parallel steps instead of spinning, which would
+         take the cores from the other nodes (scripts/run says why; the caller's own value wins). -->
+    <env name="OMP_WAIT_POLICY" value="$(optenv OMP_WAIT_POLICY passive)"/>
     <remap from="scan" to="$(arg scan)"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
