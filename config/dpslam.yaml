@@ -62,7 +62,9 @@ dpslam:
     refinements: 3
     max_iterations: 30
     endpoint_sigma: 0.05
-    beam_stride: 2
+    # Every n-th beam in the climb and its covariance; 1 (every beam) was more accurate than 2 on
+    # both Radish logs over seeds 0-19, at 1.1-1.3x the CPU (BENCHMARKS.md).
+    beam_stride: 1
     # Climb the posterior: the endpoints' log field plus the motion model's log prior around the
     # particle's prediction (false: the endpoint score alone, which slides along corridors).
     motion_prior: true

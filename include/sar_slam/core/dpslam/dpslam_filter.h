@@ -53,7 +53,10 @@ struct ScanMatcherOptions {
   int refinements = 3;           ///< times the steps are halved after no neighbour improves
   int max_iterations = 30;       ///< bound on the number of moves
   double endpoint_sigma = 0.05;  ///< m, spread of the endpoint score around a cell centre
-  int beam_stride = 2;           ///< use every n-th beam when matching
+  /// Use every n-th beam when matching (the climb and its covariance). 1 (every beam, as GMapping
+  /// matches) against 2: over seeds 0-19 of intel and aces lower ATE and 10 m error medians on both,
+  /// at 1.1-1.3x the CPU (BENCHMARKS.md).
+  int beam_stride = 1;
   /// Climb the posterior instead of the endpoint score alone: the endpoints' log field (each point
   /// counted as one weighted beam) plus the log of the motion model's Gaussian around the
   /// particle's odometry prediction, so the climb does not slide along a wall or a corridor.
