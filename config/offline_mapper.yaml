@@ -84,9 +84,10 @@ dpslam:
     sample_posterior: true
     proposal_sharpness: 20.0
     # Start the climb from the prediction instead of a motion sample (GMapping's choice): copies
-    # of one particle then climb once, a median 0.94x the CPU; errors over seeds 0-9 the same
-    # within their spread (BENCHMARKS.md). With particles 24 as well, aces and intel ran in
-    # 10.3 s and 19.2 s (medians), at about 12 % more 10 m relation error on intel.
+    # of one particle then climb once, a median 0.94x the CPU. With beam_stride 2 the errors over
+    # seeds 0-9 were the same within their spread, and with particles 24 as well aces and intel
+    # ran in 10.3 s and 19.2 s (medians), at about 12 % more 10 m error on intel. With every beam
+    # it loses aces's gain (ATE median 0.13 -> 0.18 m; BENCHMARKS.md).
     climb_from_prediction: false
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).

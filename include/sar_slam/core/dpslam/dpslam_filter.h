@@ -69,7 +69,8 @@ struct ScanMatcherOptions {
   /// With sample_posterior: start the climb from the particle's prediction instead of a sample of
   /// the motion model (GMapping's choice). Copies of one particle then climb and weigh once: a
   /// median 0.94x the CPU at 30 particles. Over seeds 0-9 of intel and aces the errors were the
-  /// same within their spread, but the seeds differ (BENCHMARKS.md), so off.
+  /// same within their spread with beam_stride 2; with every beam aces's ATE median rises from 0.13
+  /// to 0.18 m (BENCHMARKS.md), so off.
   bool climb_from_prediction = false;
   /// The scan's curvature is multiplied by this in that Gaussian's covariance: 1 draws from the
   /// tempered posterior the climb maximises; more draws closer to its top across the walls while
