@@ -45,7 +45,11 @@ std::uint64_t DpSlamNodeStats::total_dropped() const {
 DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const core::DpSlamNodeOptions& options)
     : options_(options),
       tf_buffer_(ros::Duration(kTfCacheSeconds)),
-      tf_listener_(tf_buffer_),
+      // tf arrives on the queue the scans do, not on a thread of its own: tf2_ros's MessageFilter
+      // registers a waiting scan's request before it queues the scan, and a transform inserted
+      // between the two (from another thread) fires the request while the scan is not yet queued,
+      // which leaves the scan waiting for good. One thread for both makes that impossible.
+      tf_listener_(tf_buffer_, nh, /*spin_thread=*/false),
       tf_(tf_buffer_),
       updater_(nh, private_nh),
       filter_(std::make_unique<core::DpSlamFilter>(options.dpslam, options.seed)),

@@ -82,7 +82,8 @@ class DpSlamNode {
   /// Scans that may wait for the worker; a burst longer than this loses its oldest scans.
   static constexpr std::size_t kPendingScans = 4;
 
-  /// Subscribes, advertises and starts the worker. `options` must have been validated.
+  /// Subscribes, advertises and starts the worker. `options` must have been validated. The scans
+  /// and tf are received on `nh`'s callback queue, which one thread must spin (ros::spin()).
   DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const core::DpSlamNodeOptions& options);
   ~DpSlamNode();
   DpSlamNode(const DpSlamNode&) = delete;
