@@ -47,8 +47,9 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
       tf_buffer_(ros::Duration(kTfCacheSeconds)),
       // tf arrives on the queue the scans do, not on a thread of its own: tf2_ros's MessageFilter
       // registers a waiting scan's request before it queues the scan, and a transform inserted
-      // between the two (from another thread) fires the request while the scan is not yet queued,
-      // which leaves the scan waiting for good. One thread for both makes that impossible.
+      // between the two (from another thread) fires the request while the scan is not yet queued:
+      // the scan is then stranded, or comes out after a newer one and is dropped as
+      // stamp_not_increasing. One thread for both makes that impossible.
       tf_listener_(tf_buffer_, nh, /*spin_thread=*/false),
       tf_(tf_buffer_),
       updater_(nh, private_nh),
