@@ -54,6 +54,35 @@ TEST(LocalScanMatcher, CorrectsMostOfAWrongPrediction) {
   EXPECT_LT(median(heading_after), 0.005);
 }
 
+// The field is built by bands of rows, one per thread, and the search by headings: the thread count
+// changes no bit of any result over a drive through the demo office with a growing window.
+TEST(LocalScanMatcher, ThreadCountChangesNothing) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions drive;
+  drive.laser = LaserProfile::SickLms200(181);
+  const std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  std::vector<LocalMatchResult> first;
+  for (const int threads : {1, 2, 3}) {
+    LocalScanMatcher matcher(LocalScanMatcherOptions{}, threads);
+    std::size_t k = 0, accepted = 0;
+    for (std::size_t i = 0; i < frames.size() && k < 40; i += 5, ++k) {
+      const LocalMatchResult r = matcher.Update(frames[i].scan, drive.laser_mount, frames[i].odom);
+      accepted += r.accepted ? 1 : 0;
+      if (threads == 1) {
+        first.push_back(r);
+        continue;
+      }
+      SCOPED_TRACE(std::to_string(threads) + " threads, scan " + std::to_string(k));
+      EXPECT_EQ(r.pose.x, first[k].pose.x);
+      EXPECT_EQ(r.pose.y, first[k].pose.y);
+      EXPECT_EQ(r.pose.theta, first[k].pose.theta);
+      EXPECT_EQ(r.score, first[k].score);
+      EXPECT_EQ(r.accepted, first[k].accepted);
+    }
+    EXPECT_GT(accepted, 30u);
+  }
+}
+
 TEST(LocalScanMatcher, KeepsThePredictionWhenTheScanSeesNothing) {
   LocalScanMatcher matcher(LocalScanMatcherOptions{});
   LaserScan empty;

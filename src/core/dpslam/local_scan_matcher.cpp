@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -65,29 +66,39 @@ void LocalScanMatcher::BuildField(const Pose2D& centre, double reach) {
   field_.values.assign(static_cast<std::size_t>(field_.width) * field_.height, 0.0f);
   // Each point stamps the Gaussian of its exact position (not of its cell's centre) on the cell
   // centres around it, so the field has no quantisation bias; cells keep the best stamp. The
-  // Gaussian is separable: one factor per column and one per row.
+  // Gaussian is separable: one factor per column and one per row. The rows are split into one band
+  // per thread, each band written by its thread alone; a cell's maximum does not depend on the
+  // order of its stamps, so the field is the same for any thread count.
   const double inv_two_sigma_sq = 1.0 / (2.0 * options_.sigma * options_.sigma);
-  std::vector<double> gx(static_cast<std::size_t>(2 * kernel_half_ + 1)), gy(gx.size());
-  for (const auto& scan : window_) {
-    for (const Eigen::Vector2d& p : scan) {
-      const int cx = static_cast<int>(std::floor((p.x() - field_.origin.x()) / res));
-      const int cy = static_cast<int>(std::floor((p.y() - field_.origin.y()) / res));
-      if (cx - kernel_half_ < 0 || cy - kernel_half_ < 0 || cx + kernel_half_ >= field_.width ||
-          cy + kernel_half_ >= field_.height) {
-        continue;  // outside the reach of any pose the search tries
-      }
-      for (int d = -kernel_half_; d <= kernel_half_; ++d) {
-        const double ddx = field_.origin.x() + (cx + d + 0.5) * res - p.x();
-        const double ddy = field_.origin.y() + (cy + d + 0.5) * res - p.y();
-        gx[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddx * ddx * inv_two_sigma_sq);
-        gy[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddy * ddy * inv_two_sigma_sq);
-      }
-      for (int dy = -kernel_half_; dy <= kernel_half_; ++dy) {
-        float* row = &field_.values[static_cast<std::size_t>(cy + dy) * field_.width];
-        const double fy = gy[static_cast<std::size_t>(dy + kernel_half_)];
-        for (int dx = -kernel_half_; dx <= kernel_half_; ++dx) {
-          const float v = static_cast<float>(fy * gx[static_cast<std::size_t>(dx + kernel_half_)]);
-          row[cx + dx] = std::max(row[cx + dx], v);
+  const int bands = std::max(1, std::min(threads_, field_.height));
+#pragma omp parallel for schedule(static, 1) num_threads(bands)
+  for (int band = 0; band < bands; ++band) {
+    const int row_begin = static_cast<int>(static_cast<std::int64_t>(field_.height) * band / bands);
+    const int row_end = static_cast<int>(static_cast<std::int64_t>(field_.height) * (band + 1) / bands);
+    std::vector<double> gx(static_cast<std::size_t>(2 * kernel_half_ + 1)), gy(gx.size());
+    for (const auto& scan : window_) {
+      for (const Eigen::Vector2d& p : scan) {
+        const int cx = static_cast<int>(std::floor((p.x() - field_.origin.x()) / res));
+        const int cy = static_cast<int>(std::floor((p.y() - field_.origin.y()) / res));
+        if (cx - kernel_half_ < 0 || cy - kernel_half_ < 0 || cx + kernel_half_ >= field_.width ||
+            cy + kernel_half_ >= field_.height) {
+          continue;  // outside the reach of any pose the search tries
+        }
+        const int dy_begin = std::max(-kernel_half_, row_begin - cy), dy_end = std::min(kernel_half_, row_end - 1 - cy);
+        if (dy_begin > dy_end) continue;  // the point's rows lie in another band
+        for (int d = -kernel_half_; d <= kernel_half_; ++d) {
+          const double ddx = field_.origin.x() + (cx + d + 0.5) * res - p.x();
+          const double ddy = field_.origin.y() + (cy + d + 0.5) * res - p.y();
+          gx[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddx * ddx * inv_two_sigma_sq);
+          gy[static_cast<std::size_t>(d + kernel_half_)] = std::exp(-ddy * ddy * inv_two_sigma_sq);
+        }
+        for (int dy = dy_begin; dy <= dy_end; ++dy) {
+          float* row = &field_.values[static_cast<std::size_t>(cy + dy) * field_.width];
+          const double fy = gy[static_cast<std::size_t>(dy + kernel_half_)];
+          for (int dx = -kernel_half_; dx <= kernel_half_; ++dx) {
+            const float v = static_cast<float>(fy * gx[static_cast<std::size_t>(dx + kernel_half_)]);
+            row[cx + dx] = std::max(row[cx + dx], v);
+          }
         }
       }
     }

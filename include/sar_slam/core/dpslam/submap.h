@@ -110,22 +110,6 @@ class SubmapCutter {
   /// Cut without the grid: BuildSubmapGrid(Freeze(...)) is Cut(...). Same preconditions.
   FrozenSubmap Freeze(const Trajectory2D& best_trajectory, const std::vector<WeightedPose>& particles);
 
-  /// Push, then Cut when a limit was reached, taking the pieces from a filter (BestTrajectory and
-  /// Particles are only asked for on a cut: building the best trajectory walks the whole path).
-  template <typename Filter>
-  std::optional<Submap> AddScan(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount,
-                                const Filter& filter) {
-    if (!Push(scan, odom_pose, mount)) return std::nullopt;
-    return Cut(filter.BestTrajectory(), filter.Particles());
-  }
-
-  /// Freezes the unfinished segment (end of the log). @return nullopt when it has fewer than two scans.
-  template <typename Filter>
-  std::optional<Submap> Finish(const Filter& filter) {
-    if (segment_.size() < 2) return std::nullopt;
-    return Cut(filter.BestTrajectory(), filter.Particles());
-  }
-
   const SubmapOptions& options() const { return options_; }
   /// Scans pushed in total, and in the current segment (its first scan included).
   std::size_t scans_pushed() const { return scans_pushed_; }
