@@ -79,6 +79,16 @@ dpslam:
     # ran in 10.3 s and 19.2 s (medians), at about 12 % more 10 m error on intel. With every beam
     # it loses aces's gain (ATE median 0.13 -> 0.18 m; BENCHMARKS.md).
     climb_from_prediction: false
+    # The climb's field reaches two cells from a wall. Where its top leaves fewer than wide_gate of
+    # the endpoints within that reach, a climb on a wide field (sigma wide_sigma over wide_reach
+    # cells each way) runs too, then the usual climb from its top; the higher posterior wins. It
+    # pulls back a particle that returns to a mapped place 0.2-0.35 m off (0 = never).
+    wide_gate: 0.5
+    wide_sigma: 0.12
+    wide_reach: 4
+    wide_linear_step: 0.05
+    wide_angular_step: 0.02
+    wide_refinements: 1
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).
   local_matcher:

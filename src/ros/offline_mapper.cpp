@@ -102,6 +102,7 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"resamplings\": " << r.resamplings << ",\n"
       << "  \"shared_insertions\": " << r.shared_insertions << ",\n"
       << "  \"shared_proposals\": " << r.shared_proposals << ",\n"
+      << "  \"wide_climbs\": " << r.wide_climbs << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -191,6 +192,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       report.resamplings = dpslam->filter().resamplings();
       report.shared_insertions = dpslam->filter().shared_insertions();
       report.shared_proposals = dpslam->filter().shared_proposals();
+      report.wide_climbs = dpslam->filter().wide_climbs();
     }
 
     std::vector<Eigen::Vector2d> endpoints;

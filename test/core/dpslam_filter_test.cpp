@@ -93,6 +93,60 @@ TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
   EXPECT_LT(posterior_ate, score_only_ate);
 }
 
+// Exact odometry that jumps `offset` m along both world axes (a wheel slip) at frame 150, with the
+// local matcher off: the particle's scan then lands that far beside the walls it mapped, whichever
+// way they run. Returns the mean error of the best trajectory's displacement from its pose before
+// the jump, against the truth's, over the 75 scans after the jump.
+double ErrorAfterAnOdometryJump(double wide_gate, double offset) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions drive;
+  drive.drift = OdometryDrift{0.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  constexpr std::size_t kJump = 150;
+  frames.resize(std::min<std::size_t>(frames.size(), 2 * kJump));
+  DpSlamOptions options;
+  options.particles = 1;
+  options.local_matcher.enabled = false;
+  options.matcher.wide_gate = wide_gate;
+  DpSlamFilter filter(options, 5);
+  Trajectory2D truth;
+  for (std::size_t i = 0; i < frames.size(); i += 2) {
+    Pose2D odom = frames[i].odom;
+    if (i >= kJump) odom = Pose2D(odom.x + offset, odom.y + offset, odom.theta);
+    filter.AddScan(frames[i].scan, odom, drive.laser_mount);
+    truth.emplace_back(frames[i].stamp, frames[i].truth);
+  }
+  const Trajectory2D estimate = filter.BestTrajectory();
+  EXPECT_EQ(estimate.size(), kJump);
+  const std::size_t before = kJump / 2 - 1;
+  double error = 0.0;
+  for (std::size_t k = before + 1; k < estimate.size(); ++k) {
+    const Pose2D moved = Between(estimate[before].pose, estimate[k].pose);
+    const Pose2D truly = Between(truth[before].pose, truth[k].pose);
+    error += (moved.translation() - truly.translation()).norm();
+  }
+  if (wide_gate > 0.0 && offset > 0.0) {
+    EXPECT_GT(filter.wide_climbs(), 0u);
+  } else if (wide_gate == 0.0) {
+    EXPECT_EQ(filter.wide_climbs(), 0u);
+  }
+  return error / static_cast<double>(estimate.size() - before - 1);
+}
+
+// 0.25 m each way (0.35 m) is beyond the reach of the climb on the field: the particle keeps the
+// slip. The wide field reaches it: the wide climb (matcher.wide_gate) brings the particle back
+// onto its map (measured: 0.053 m without the slip, 0.314 m with it and the plain climb, 0.123 m
+// with the wide climb).
+TEST(DpSlamFilter, WideClimbPullsBackAParticleBesideItsMap) {
+  const double no_slip = ErrorAfterAnOdometryJump(0.0, 0.0);
+  const double plain = ErrorAfterAnOdometryJump(0.0, 0.25);
+  const double wide = ErrorAfterAnOdometryJump(0.5, 0.25);
+  std::cout << "mean displacement error after the slip: none " << no_slip << " m, plain climb " << plain
+            << " m, wide climb " << wide << " m\n";
+  EXPECT_GT(plain, no_slip + 0.2);
+  EXPECT_LT(wide, no_slip + 0.1);
+}
+
 TEST(DpSlamFilter, SameSeedSameTrajectory) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;

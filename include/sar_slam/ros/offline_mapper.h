@@ -47,6 +47,7 @@ struct OfflineMapperReport {
   std::size_t resamplings = 0;  ///< the particle filter's resampling steps (dpslam pipeline)
   std::size_t shared_insertions = 0;  ///< particle insertions copies of one particle made once
   std::size_t shared_proposals = 0;   ///< particle proposals and weights copies of one particle made once
+  std::size_t wide_climbs = 0;        ///< proposals that climbed the wide field too (matcher.wide_gate)
   std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
   std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
 };

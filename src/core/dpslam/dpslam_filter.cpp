@@ -28,7 +28,16 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
           .Bool("climb_from_prediction", &O::climb_from_prediction,
                 "start the climb from the prediction, not a motion sample; copies climb once (sample_posterior)")
           .Double("proposal_sharpness", &O::proposal_sharpness, Range::Closed(1.0, 1000.0),
-                  "factor on the scan's curvature in that Gaussian's covariance (sample_posterior)");
+                  "factor on the scan's curvature in that Gaussian's covariance (sample_posterior)")
+          .Double("wide_gate", &O::wide_gate, Range::Closed(0.0, 1.0),
+                  "climb a wide field too where fewer than this share of the endpoints reach the field (motion_prior); 0 = never")
+          .Double("wide_sigma", &O::wide_sigma, Range::OpenClosed(0.0, 1.0), "spread of the wide field, m")
+          .Int("wide_reach", &O::wide_reach, Range::Closed(1, 8), "cells each way the wide field looks for an obstacle")
+          .Double("wide_linear_step", &O::wide_linear_step, Range::OpenClosed(0.0, 1.0),
+                  "first translation step of the wide climb, m")
+          .Double("wide_angular_step", &O::wide_angular_step, Range::OpenClosed(0.0, 0.5),
+                  "first rotation step of the wide climb, rad")
+          .Int("wide_refinements", &O::wide_refinements, Range::Closed(0, 10), "times the wide climb's steps are halved");
   return schema;
 }
 
@@ -194,6 +203,7 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   resamplings_ = resamplings;
   shared_insertions_ = 0;  // statistics of this run, not of the state
   shared_proposals_ = 0;
+  for (Scratch& s : scratch_) s.wide_climbs = 0;
   scans_processed_ = scans;
   last_ess_ = ess;
   local_matcher_ = std::move(local_matcher);

@@ -77,6 +77,20 @@ struct ScanMatcherOptions {
   /// leaving the odometry's spread along them. 20 was the best of 1, 6, 20 and no sampling at all
   /// on intel and aces seeds 1-3 (BENCHMARKS.md).
   double proposal_sharpness = 20.0;
+  /// The climb's field reaches two cells from an obstacle: a particle that comes back to a place
+  /// 0.3 m off gets no pull from the scan there. Where the top of the climb has fewer than this
+  /// share of its endpoints within that reach (motion_prior), a second climb runs on a wide field
+  /// (an obstacle's Gaussian of wide_sigma over wide_reach cells each way), then the usual climb
+  /// from its top; the higher posterior of the two tops wins. 0 turns it off. With 0.5 about 1-2 %
+  /// of the climbs go wide (5 % more CPU), and loop5 closes on 17 of seeds 0-19 instead of 15, its
+  /// worst seed at 0.126 m instead of 0.348; intel's and aces's ATE stay within their seed spread
+  /// (BENCHMARKS.md).
+  double wide_gate = 0.5;
+  double wide_sigma = 0.12;       ///< m, the wide field's spread
+  int wide_reach = 4;             ///< cells each way the wide field looks for an obstacle
+  double wide_linear_step = 0.05;   ///< m, first step of the wide climb
+  double wide_angular_step = 0.02;  ///< rad, first step of the wide climb
+  int wide_refinements = 1;         ///< times the wide climb's steps are halved
 
   static const OptionSchema<ScanMatcherOptions>& Schema();
 };
@@ -155,6 +169,9 @@ class BasicDpSlamFilter {
   /// Particle proposals (climb, covariance, weight) saved by copies of one particle taking one
   /// computation; counted like shared_insertions().
   std::size_t shared_proposals() const { return shared_proposals_; }
+  /// Proposals whose climb ran the wide field too (matcher.wide_gate); counted like
+  /// shared_insertions().
+  std::size_t wide_climbs() const;
   double last_effective_sample_size() const { return last_ess_; }
 
  private:
@@ -173,7 +190,9 @@ class BasicDpSlamFilter {
   // Scratch tables of one thread's particle steps, kept from scan to scan (cell_table.h).
   struct Scratch {
     CellWindow<float> ratios, fields;
+    CellWindow<float> wide_ratios, wide_fields;  // the wide climb's (matcher.wide_gate)
     CellIncrementSums sums;
+    std::size_t wide_climbs = 0;
   };
 
   // The motion model's Gaussian around a particle's odometry prediction, in the world frame.
@@ -185,12 +204,15 @@ class BasicDpSlamFilter {
   // What one particle's scan matching reads of its map this step, cached: the hill climbing
   // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
   // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
-  // field at a cell centre (the best Gaussian of the obstacle cells around it, from nine ratios).
-  // Dense windows over the box around the scan's ends hold them; cells outside go to a hash table.
+  // field at a cell centre (the best Gaussian of the obstacle cells within `reach` cells each way,
+  // nine ratios for the climb's field). Dense windows over the box around the scan's ends hold
+  // them; cells outside go to a hash table.
   class MatchCache {
    public:
-    MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view, Scratch& scratch,
-               const LatticeCell& min, const LatticeCell& max);
+    static constexpr int kMaxReach = 8;
+    MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view, CellWindow<float>& ratio_window,
+               CellWindow<float>& field_window, const LatticeCell& min, const LatticeCell& max, int reach,
+               double sigma);
     /// The endpoint field at `p`: bilinear between the four cell centres around it.
     double Field(const Eigen::Vector2d& p);
 
@@ -203,7 +225,9 @@ class BasicDpSlamFilter {
     CellWindow<float>& ratio_window_;
     CellWindow<float>& field_window_;
     CellTable<float> ratios_, fields_;  // outside the windows
-    float neighbour_weight_[3];         // the field of an obstacle 0, 1 and sqrt(2) cells away
+    int reach_;
+    // The field of an obstacle whose cell is (dx, dy) away, by dx^2 + dy^2.
+    float neighbour_weight_[2 * kMaxReach * kMaxReach + 1];
   };
 
   // The matcher's beam ends in the laser frame: every matcher.beam_stride-th usable hit.
@@ -214,8 +238,16 @@ class BasicDpSlamFilter {
   // posterior the climb maximises.
   double LogFieldScore(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
                        const Pose2D& mount) const;
+  // The share of the endpoints at `base` whose field is above the log field's floor.
+  double Support(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
+                 const Pose2D& mount) const;
   MotionPrior PriorOf(const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const;
-  // The climb from `start`; with motion_prior it climbs the posterior and, when `covariance` is
+  // Hill climbing of `objective` from `start` over the six axis moves, the steps halved
+  // `refinements` times when no move improves (bounded by matcher.max_iterations moves).
+  template <typename Objective>
+  Pose2D Climb(const Objective& objective, const Pose2D& start, double linear, double angular, int refinements) const;
+  // The climb from `start`; with motion_prior it climbs the posterior (and the wide field where
+  // matcher.wide_gate says) and, when `covariance` is
   // given, stores there the Laplace covariance of the posterior at the top (the inverse of its
   // curvature: the scan's, from finite differences and clipped to be positive, plus the prior's).
   Pose2D Match(const typename Grid::View& view, const Pose2D& start, const std::vector<Eigen::Vector2d>& points,

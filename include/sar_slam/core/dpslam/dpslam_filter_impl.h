@@ -41,19 +41,25 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
 
 template <typename Grid>
 BasicDpSlamFilter<Grid>::MatchCache::MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view,
-                                                Scratch& scratch, const LatticeCell& min, const LatticeCell& max)
+                                                CellWindow<float>& ratio_window, CellWindow<float>& field_window,
+                                                const LatticeCell& min, const LatticeCell& max, int reach,
+                                                double sigma)
     : filter_(filter),
       view_(view),
-      ratio_window_(scratch.ratios),
-      field_window_(scratch.fields),
+      ratio_window_(ratio_window),
+      field_window_(field_window),
       ratios_(64),
-      fields_(64) {
+      fields_(64),
+      reach_(reach) {
+  if (reach < 1 || reach > kMaxReach) throw std::invalid_argument("MatchCache: reach out of range");
   // The ratios of the fields' neighbours too.
-  ratio_window_.Reset(min.x() - 1, min.y() - 1, max.x() - min.x() + 3, max.y() - min.y() + 3);
+  ratio_window_.Reset(min.x() - reach, min.y() - reach, max.x() - min.x() + 1 + 2 * reach,
+                      max.y() - min.y() + 1 + 2 * reach);
   field_window_.Reset(min.x(), min.y(), max.x() - min.x() + 1, max.y() - min.y() + 1);
   const double res = filter.options_.resolution;
-  const double sigma = filter.options_.matcher.endpoint_sigma;
-  for (int d = 0; d < 3; ++d) neighbour_weight_[d] = static_cast<float>(std::exp(-d * res * res / (2.0 * sigma * sigma)));
+  for (int d = 0; d <= 2 * reach * reach; ++d) {
+    neighbour_weight_[d] = static_cast<float>(std::exp(-d * res * res / (2.0 * sigma * sigma)));
+  }
 }
 
 template <typename Grid>
@@ -68,8 +74,8 @@ template <typename Grid>
 float BasicDpSlamFilter<Grid>::MatchCache::CentreField(int x, int y) {
   const auto compute = [&] {
     float best = 0.0f;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -reach_; dy <= reach_; ++dy) {
+      for (int dx = -reach_; dx <= reach_; ++dx) {
         if (Ratio(x + dx, y + dy) >= kObstacleRatio) {
           best = std::max(best, neighbour_weight_[dx * dx + dy * dy]);
         }
@@ -139,6 +145,22 @@ double BasicDpSlamFilter<Grid>::LogFieldScore(MatchCache& cache, const Pose2D& b
 }
 
 template <typename Grid>
+double BasicDpSlamFilter<Grid>::Support(MatchCache& cache, const Pose2D& base,
+                                        const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
+  if (points.empty()) return 0.0;
+  const Pose2D sensor = base * mount;
+  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
+  const double floor_field = std::exp(options_.matcher.log_field_floor);
+  std::size_t reached = 0;
+  for (const Eigen::Vector2d& p : points) {
+    if (cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y())) > floor_field) {
+      ++reached;
+    }
+  }
+  return static_cast<double>(reached) / static_cast<double>(points.size());
+}
+
+template <typename Grid>
 typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
     const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -149,36 +171,14 @@ typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
 }
 
 template <typename Grid>
-Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pose2D& start,
-                                      const std::vector<Eigen::Vector2d>& points, const Pose2D& mount,
-                                      const MotionPrior& prior, Eigen::Matrix3d* covariance) const {
-  // The windows cover the scan's ends at the start pose, and a metre around them for the climb.
-  const Pose2D sensor = start * mount;
-  const double res = options_.resolution;
-  Eigen::Vector2d lo = sensor.translation(), hi = lo;
-  for (const Eigen::Vector2d& p : points) {
-    const Eigen::Vector2d w = sensor * p;
-    lo = lo.cwiseMin(w);
-    hi = hi.cwiseMax(w);
-  }
-  const Eigen::Vector2d margin(1.0, 1.0);
-  const LatticeCell min = ((lo - margin) / res).array().floor().template cast<int>();
-  const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
-  MatchCache cache(*this, view, ThreadScratch(), min, max);
-  const auto log_prior = [&](const Pose2D& p) {
-    const Eigen::Vector3d d(p.x - prior.mean.x, p.y - prior.mean.y, NormalizeAngle(p.theta - prior.mean.theta));
-    return -0.5 * d.dot(prior.information * d);
-  };
-  const auto objective = [&](const Pose2D& p) {
-    return options_.matcher.motion_prior ? LogFieldScore(cache, p, points, mount) + log_prior(p)
-                                         : EndpointScore(cache, p, points, mount);
-  };
+template <typename Objective>
+Pose2D BasicDpSlamFilter<Grid>::Climb(const Objective& objective, const Pose2D& start, double linear, double angular,
+                                      int refinements) const {
   Pose2D pose = start;
   double score = objective(pose);
-  double linear = options_.matcher.linear_step, angular = options_.matcher.angular_step;
-  int refinements = 0, iterations = 0;
+  int halvings = 0, iterations = 0;
   int last_move = -1;  // the move just taken: its opposite leads back to a worse pose
-  while (refinements <= options_.matcher.refinements && iterations < options_.matcher.max_iterations) {
+  while (halvings <= refinements && iterations < options_.matcher.max_iterations) {
     const Pose2D moves[6] = {{linear, 0, 0}, {-linear, 0, 0}, {0, linear, 0}, {0, -linear, 0}, {0, 0, angular}, {0, 0, -angular}};
     Pose2D best_pose = pose;
     double best_score = score;
@@ -201,12 +201,52 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
     } else {
       linear /= 2.0;
       angular /= 2.0;
-      ++refinements;
+      ++halvings;
     }
   }
-  if (covariance != nullptr && options_.matcher.motion_prior) {
+  return pose;
+}
+
+template <typename Grid>
+Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pose2D& start,
+                                      const std::vector<Eigen::Vector2d>& points, const Pose2D& mount,
+                                      const MotionPrior& prior, Eigen::Matrix3d* covariance) const {
+  // The windows cover the scan's ends at the start pose, and a metre around them for the climb.
+  const Pose2D sensor = start * mount;
+  const double res = options_.resolution;
+  Eigen::Vector2d lo = sensor.translation(), hi = lo;
+  for (const Eigen::Vector2d& p : points) {
+    const Eigen::Vector2d w = sensor * p;
+    lo = lo.cwiseMin(w);
+    hi = hi.cwiseMax(w);
+  }
+  const Eigen::Vector2d margin(1.0, 1.0);
+  const LatticeCell min = ((lo - margin) / res).array().floor().template cast<int>();
+  const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
+  Scratch& scratch = ThreadScratch();
+  const ScanMatcherOptions& o = options_.matcher;
+  MatchCache cache(*this, view, scratch.ratios, scratch.fields, min, max, 1, o.endpoint_sigma);
+  const auto log_prior = [&](const Pose2D& p) {
+    const Eigen::Vector3d d(p.x - prior.mean.x, p.y - prior.mean.y, NormalizeAngle(p.theta - prior.mean.theta));
+    return -0.5 * d.dot(prior.information * d);
+  };
+  const auto objective = [&](const Pose2D& p) {
+    return o.motion_prior ? LogFieldScore(cache, p, points, mount) + log_prior(p) : EndpointScore(cache, p, points, mount);
+  };
+  Pose2D pose = Climb(objective, start, o.linear_step, o.angular_step, o.refinements);
+  if (o.motion_prior && o.wide_gate > 0.0 && Support(cache, pose, points, mount) < o.wide_gate) {
+    // Most endpoints are out of the field's reach: climb the wide field, then the field again from
+    // its top, and keep whichever top the posterior prefers.
+    ++scratch.wide_climbs;
+    MatchCache wide(*this, view, scratch.wide_ratios, scratch.wide_fields, min, max, o.wide_reach, o.wide_sigma);
+    const auto wide_objective = [&](const Pose2D& p) { return LogFieldScore(wide, p, points, mount) + log_prior(p); };
+    const Pose2D wide_top = Climb(wide_objective, pose, o.wide_linear_step, o.wide_angular_step, o.wide_refinements);
+    const Pose2D other = Climb(objective, wide_top, o.linear_step, o.angular_step, o.refinements);
+    if (objective(other) > objective(pose)) pose = other;
+  }
+  if (covariance != nullptr && o.motion_prior) {
     // The scan's curvature by central differences, half a cell and one angular step wide.
-    const Eigen::Vector3d h(res / 2.0, res / 2.0, options_.matcher.angular_step);
+    const Eigen::Vector3d h(res / 2.0, res / 2.0, o.angular_step);
     const auto at = [&](const Eigen::Vector3d& d) {
       return LogFieldScore(cache, Pose2D(pose.x + d.x(), pose.y + d.y(), NormalizeAngle(pose.theta + d.z())), points,
                            mount);
@@ -226,9 +266,16 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(curvature);
     const Eigen::Matrix3d scan_information =
         eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
-    *covariance = (options_.matcher.proposal_sharpness * scan_information + prior.information).inverse();
+    *covariance = (o.proposal_sharpness * scan_information + prior.information).inverse();
   }
   return pose;
+}
+
+template <typename Grid>
+std::size_t BasicDpSlamFilter<Grid>::wide_climbs() const {
+  std::size_t total = 0;
+  for (const Scratch& s : scratch_) total += s.wide_climbs;
+  return total;
 }
 
 template <typename Grid>
