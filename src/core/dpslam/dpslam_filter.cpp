@@ -32,7 +32,7 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
           .Double("wide_gate", &O::wide_gate, Range::Closed(0.0, 1.0),
                   "climb a wide field too where fewer than this share of the endpoints reach the field (motion_prior); 0 = never")
           .Double("wide_sigma", &O::wide_sigma, Range::OpenClosed(0.0, 1.0), "spread of the wide field, m")
-          .Int("wide_reach", &O::wide_reach, Range::Closed(1, 8), "cells each way the wide field looks for an obstacle")
+          .Int("wide_reach", &O::wide_reach, Range::Closed(1, O::kMaxWideReach), "cells each way the wide field looks for an obstacle")
           .Double("wide_linear_step", &O::wide_linear_step, Range::OpenClosed(0.0, 1.0),
                   "first translation step of the wide climb, m")
           .Double("wide_angular_step", &O::wide_angular_step, Range::OpenClosed(0.0, 0.5),

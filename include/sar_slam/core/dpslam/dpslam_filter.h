@@ -88,6 +88,7 @@ struct ScanMatcherOptions {
   double wide_gate = 0.5;
   double wide_sigma = 0.12;       ///< m, the wide field's spread
   int wide_reach = 4;             ///< cells each way the wide field looks for an obstacle
+  static constexpr int kMaxWideReach = 8;  ///< the largest wide_reach
   double wide_linear_step = 0.05;   ///< m, first step of the wide climb
   double wide_angular_step = 0.02;  ///< rad, first step of the wide climb
   int wide_refinements = 1;         ///< times the wide climb's steps are halved
@@ -209,7 +210,7 @@ class BasicDpSlamFilter {
   // them; cells outside go to a hash table.
   class MatchCache {
    public:
-    static constexpr int kMaxReach = 8;
+    static constexpr int kMaxReach = ScanMatcherOptions::kMaxWideReach;
     MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view, CellWindow<float>& ratio_window,
                CellWindow<float>& field_window, const LatticeCell& min, const LatticeCell& max, int reach,
                double sigma);
