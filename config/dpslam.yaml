@@ -102,6 +102,8 @@ dpslam:
     search_angular: 0.12
     linear_step: 0.05
     angular_step: 0.01
+    # The odometry error prior per step the search weighs poses with (m, rad): the scan alone says
+    # little about a step's length along a corridor.
     prior_linear_sigma: 0.15
     prior_angular_sigma: 0.1
     min_score: 0.3

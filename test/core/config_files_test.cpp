@@ -3,6 +3,9 @@
 // ConfigLoaders(), or this test fails.
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/dpslam/dpslam_node_options.h"
+#include "sar_slam/core/dpslam/hierarchical_dpslam.h"
+#include "sar_slam/core/dpslam/submap.h"
+#include "sar_slam/core/grid/grid_options.h"
 #include "sar_slam/core/mapping/pipeline_factory.h"
 
 #include "../support/datasets.h"
@@ -14,7 +17,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace sar_slam::core {
@@ -73,6 +78,61 @@ TEST(ConfigFiles, EveryRegisteredLoaderHasItsFile) {
   const std::vector<std::string> names = ShippedYamlFiles();
   for (const auto& [name, loader] : ConfigLoaders()) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << "config/" << name << " is registered but missing";
+  }
+}
+
+// The options each file sets, with the defaults of the structs that read them.
+std::vector<DeclaredOption> DeclaredOptionsOf(const std::string& name) {
+  if (name == "dpslam.yaml") return DpSlamNodeOptions::Schema().Declared();
+  std::vector<DeclaredOption> out;
+  for (std::vector<DeclaredOption> part :
+       {GridOptions::Schema().Declared("grid"), DpSlamOptions::Schema().Declared("dpslam"),
+        SubmapOptions::Schema().Declared("submap"), HierarchicalDpSlamOptions::Schema().Declared("hierarchical")}) {
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+std::string ToText(const ParamValue& value) {
+  if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value)) return std::to_string(*d);
+  if (const auto* s = std::get_if<std::string>(&value)) return *s;
+  std::string text;
+  for (double v : std::get<ParamList>(value)) text += (text.empty() ? "" : ", ") + std::to_string(v);
+  return "[" + text + "]";
+}
+
+// A YAML 30 and a struct's 30.0 are the same value.
+bool SameValue(const ParamValue& a, const ParamValue& b) {
+  const auto number = [](const ParamValue& v) -> std::optional<double> {
+    if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+    if (const auto* d = std::get_if<double>(&v)) return *d;
+    return std::nullopt;
+  };
+  if (number(a) && number(b)) return *number(a) == *number(b);
+  return a == b;
+}
+
+// Both files say "the values below are the defaults". offline_mapper without --config and a node
+// started without the file use the structs' defaults, so a value that differs in the file means
+// the benchmarks and the shipped launch run different filters (the local matcher's prior did,
+// from 8070a8d to this test).
+TEST(ConfigFiles, EveryValueInAShippedYamlIsTheDefault) {
+  for (const std::string& name : ShippedYamlFiles()) {
+    SCOPED_TRACE(name);
+    Result<ParamMap> params = LoadParamFile(test::SourcePath("config/" + name));
+    ASSERT_TRUE(params.ok()) << params.error();
+    int compared = 0;
+    for (const DeclaredOption& option : DeclaredOptionsOf(name)) {
+      const ParamValue* value = params.value().Find(option.key);
+      if (value == nullptr || option.info.required) continue;
+      ++compared;
+      EXPECT_TRUE(SameValue(*value, option.info.default_value))
+          << "config/" << name << " sets " << option.key << ": " << ToText(*value) << ", the default is "
+          << ToText(option.info.default_value);
+    }
+    EXPECT_GT(compared, 20) << "config/" << name << ": too few options compared; is DeclaredOptionsOf() up to date?";
   }
 }
 

@@ -34,9 +34,14 @@ struct LocalScanMatcherOptions {
   double search_angular = 0.12;   ///< rad, half width of the search in heading
   double linear_step = 0.05;      ///< m, grid step of the exhaustive search
   double angular_step = 0.01;     ///< rad
-  /// Standard deviations of the odometry error prior (per step) the search weighs poses with.
-  double prior_linear_sigma = 0.3;
-  double prior_angular_sigma = 0.3;
+  /// Standard deviations of the odometry error prior (per step) the search weighs poses with. The
+  /// scan alone is a poorer guide to the step's length than the wheels are (along a corridor it
+  /// says little): with 0.15 m / 0.1 rad instead of 0.3 / 0.3 the chain's consecutive error on intel
+  /// falls by a third, the filter's ATE median over seeds 0-19 on intel from 0.069 to 0.057 m and
+  /// its worst aces seed from 0.69 to 0.26 m; loop5 (real odometry) closes less often, 26 of 40
+  /// seeds against 34 (BENCHMARKS.md).
+  double prior_linear_sigma = 0.15;
+  double prior_angular_sigma = 0.1;
   /// Below this mean field value (0..1) of the matched beams the match is not trusted and the
   /// odometry prediction is kept (an empty window, a featureless view).
   double min_score = 0.3;
