@@ -136,7 +136,8 @@ TEST(ConfigFiles, EveryValueInAShippedYamlIsTheDefault) {
   }
 }
 
-// The loaders are strict: a misspelt key or section in a shipped file would fail the test above.
+// The loaders are strict: a misspelt key or section in a shipped file would fail
+// EveryShippedYamlLoadsAndValidates.
 TEST(ConfigFiles, OfflineMapperLoaderRejectsMisspeltKeysAndSections) {
   ParamMap params;
   params.Set("grid/resolutoin", 0.05);
