@@ -3,9 +3,6 @@
 // ConfigLoaders(), or this test fails.
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/dpslam/dpslam_node_options.h"
-#include "sar_slam/core/dpslam/hierarchical_dpslam.h"
-#include "sar_slam/core/dpslam/submap.h"
-#include "sar_slam/core/grid/grid_options.h"
 #include "sar_slam/core/mapping/pipeline_factory.h"
 
 #include "../support/datasets.h"
@@ -81,14 +78,13 @@ TEST(ConfigFiles, EveryRegisteredLoaderHasItsFile) {
   }
 }
 
-// The options each file sets, with the defaults of the structs that read them.
+// The options each file sets, with the defaults of the structs that read them: for
+// offline_mapper.yaml, those of every pipeline (the loader above builds each from the whole file).
 std::vector<DeclaredOption> DeclaredOptionsOf(const std::string& name) {
   if (name == "dpslam.yaml") return DpSlamNodeOptions::Schema().Declared();
   std::vector<DeclaredOption> out;
-  for (std::vector<DeclaredOption> part :
-       {GridOptions::Schema().Declared("grid"), DpSlamOptions::Schema().Declared("dpslam"),
-        SubmapOptions::Schema().Declared("submap"), HierarchicalDpSlamOptions::Schema().Declared("hierarchical")}) {
-    out.insert(out.end(), part.begin(), part.end());
+  for (const std::string& pipeline : PipelineNames()) {
+    for (const DeclaredOption& option : PipelineOptions(pipeline)) out.push_back(option);
   }
   return out;
 }

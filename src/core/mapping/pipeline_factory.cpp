@@ -46,13 +46,20 @@ Result<std::shared_ptr<MappingPipeline>> CreatePipeline(const std::string& name,
   return Status::Error("unknown pipeline '" + name + "' (known: " + names + ")");
 }
 
-std::string DescribePipelineOptions(const std::string& name) {
-  if (name == "odometry") return GridOptions::Schema().Describe("grid");
-  if (name == "dpslam") {
-    return DpSlamOptions::Schema().Describe("dpslam") + SubmapOptions::Schema().Describe("submap") +
-           HierarchicalDpSlamOptions::Schema().Describe("hierarchical");
+std::vector<DeclaredOption> PipelineOptions(const std::string& name) {
+  if (name == "odometry") return GridOptions::Schema().Declared("grid");
+  if (name != "dpslam") return {};
+  std::vector<DeclaredOption> out = DpSlamOptions::Schema().Declared("dpslam");
+  for (std::vector<DeclaredOption> part :
+       {SubmapOptions::Schema().Declared("submap"), HierarchicalDpSlamOptions::Schema().Declared("hierarchical")}) {
+    out.insert(out.end(), part.begin(), part.end());
   }
-  return "";
+  return out;
+}
+
+std::string DescribePipelineOptions(const std::string& name) {
+  const std::vector<DeclaredOption> options = PipelineOptions(name);
+  return options.empty() ? "" : DescribeOptions(options);
 }
 
 }  // namespace sar_slam::core

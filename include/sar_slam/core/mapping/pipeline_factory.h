@@ -23,6 +23,9 @@ std::vector<std::string> PipelineNames();
 Result<std::shared_ptr<MappingPipeline>> CreatePipeline(const std::string& name, const ParamMap& params,
                                                         std::uint64_t seed);
 
+/// The options a pipeline reads, with their defaults; empty for an unknown name.
+std::vector<DeclaredOption> PipelineOptions(const std::string& name);
+
 /// The documented options (name, type, default, range) of a pipeline, for --help; "" for an unknown name.
 std::string DescribePipelineOptions(const std::string& name);
 
