@@ -16,6 +16,9 @@ map_update_interval: 5.0
 transform_publish_period: 0.05
 transform_tolerance: 0.1
 publish_map_to_odom: true
+# The best particle's trajectory (nav_msgs/Path, latched) on /trajectory with each /map update;
+# false when a level above dpslam publishes /trajectory.
+publish_trajectory: true
 # Scans waiting for their odometry in tf; when the queue is full the oldest is dropped and counted.
 scan_queue_size: 100
 # Seconds between /diagnostics reports.

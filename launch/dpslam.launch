@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   DP-SLAM on live scans (dpslam_node), a drop-in for slam_gmapping: /scan in, /map, /map_metadata,
-  /dpslam/pose, /dpslam/particles, ~entropy and map -> odom out.
+  /dpslam/pose, /dpslam/particles, /trajectory, ~entropy and map -> odom out.
 
     roslaunch sar_slam dpslam.launch [scan:=scan] [config:=/abs/path/dpslam.yaml] [rviz:=true]
 

@@ -10,6 +10,7 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <std_msgs/Float64.h>
 
 #include <algorithm>
@@ -63,6 +64,9 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
   entropy_pub_ = private_nh.advertise<std_msgs::Float64>("entropy", kPublisherQueueSize);
   // Not latched: every sub-map matters to the levels above, so they get a deep queue instead.
   submap_pub_ = nh.advertise<sar_slam::Submap>(kDpSlamSubmapTopic, kSubmapQueueSize);
+  if (options_.publish_trajectory) {
+    trajectory_pub_ = nh.advertise<nav_msgs::Path>(kTrajectoryTopic, kLatchedQueueSize, true);
+  }
   ros::NodeHandle service_nh(private_nh);
   service_nh.setCallbackQueue(&service_queue_);
   save_map_srv_ = service_nh.advertiseService("save_map", &DpSlamNode::SaveMap, this);
@@ -259,6 +263,7 @@ void DpSlamNode::Process(const core::ScanInput& input) {
     const nav_msgs::OccupancyGrid map = ToRosOccupancyGrid(filter_->BestMap(), stamp, options_.map_frame);
     metadata_pub_.publish(map.info);
     map_pub_.publish(map);
+    if (options_.publish_trajectory) trajectory_pub_.publish(ToRosPath(filter_->BestTrajectory(), options_.map_frame));
     last_map_stamp_ = stamp;
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.map_updates;

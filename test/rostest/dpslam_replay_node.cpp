@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/master.h>
 #include <ros/network.h>
@@ -96,6 +97,7 @@ TEST(DpSlamReplay, DemoBagEveryScanProcessedAndTheFinalPoseNearTheGroundTruth) {
   nh.setCallbackQueue(&queue);
   std::optional<geometry_msgs::PoseWithCovarianceStamped> pose;
   std::optional<nav_msgs::OccupancyGrid> map;
+  std::optional<nav_msgs::Path> trajectory;
   std::vector<ros::Time> map_to_odom;
   std::map<std::string, std::string> diagnostics;
   std::vector<sar_slam::Submap> submaps;
@@ -105,6 +107,7 @@ TEST(DpSlamReplay, DemoBagEveryScanProcessedAndTheFinalPoseNearTheGroundTruth) {
       nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
           "/dpslam/pose", 2000, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) { pose = *m; }),
       nh.subscribe<nav_msgs::OccupancyGrid>("/map", 10, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) { map = *m; }),
+      nh.subscribe<nav_msgs::Path>("/trajectory", 10, [&](const nav_msgs::Path::ConstPtr& m) { trajectory = *m; }),
       nh.subscribe<tf2_msgs::TFMessage>("/tf", 4000,
                                         [&](const tf2_msgs::TFMessage::ConstPtr& m) {
                                           for (const auto& t : m->transforms) {
@@ -235,6 +238,34 @@ TEST(DpSlamReplay, DemoBagEveryScanProcessedAndTheFinalPoseNearTheGroundTruth) {
   // The heading is where odometry drifts first (0.044 rad in these 12 s); over so short a run the
   // odometry's position is still within about the filter's own spread, so it is not compared.
   EXPECT_LT(angle_error(estimate), angle_error(odom_last->second));
+  // /trajectory (published with each /map): the best particle's pose at each of the first scans, in
+  // order, each close to the truth at its stamp, and closer than the odometry gets (measured: at
+  // most 0.047 m over 101 poses, the odometry up to 0.13 m).
+  ASSERT_TRUE(trajectory.has_value());
+  EXPECT_EQ(trajectory->header.frame_id, "map");
+  ASSERT_GE(trajectory->poses.size(), expected_scans / 2);
+  ASSERT_LE(trajectory->poses.size(), expected_scans);
+  EXPECT_EQ(trajectory->header.stamp, trajectory->poses.back().header.stamp);
+  double worst_trajectory_error = 0.0, worst_odometry_error = 0.0;
+  for (std::size_t i = 0; i < trajectory->poses.size(); ++i) {
+    const geometry_msgs::PoseStamped& stamped = trajectory->poses[i];
+    // The filter keeps stamps as double seconds: equal to the scan's within a microsecond.
+    ASSERT_NEAR((stamped.header.stamp - scan_stamps[i]).toSec(), 0.0, 1e-6) << "trajectory pose " << i;
+    const auto p = FromRosPose(stamped.pose);
+    const auto gt = ground_truth.find(scan_stamps[i]);
+    ASSERT_TRUE(p.has_value());
+    ASSERT_NE(gt, ground_truth.end());
+    const core::Pose2D true_pose = odom_first->second * core::Between(gt_first->second, gt->second);
+    worst_trajectory_error = std::max(worst_trajectory_error, std::hypot(p->x - true_pose.x, p->y - true_pose.y));
+    const auto odometry = wheel_odometry.find(scan_stamps[i]);
+    ASSERT_NE(odometry, wheel_odometry.end());
+    worst_odometry_error =
+        std::max(worst_odometry_error, std::hypot(odometry->second.x - true_pose.x, odometry->second.y - true_pose.y));
+  }
+  std::cout << "/trajectory: " << trajectory->poses.size() << " poses, at most " << worst_trajectory_error
+            << " m from the truth; the odometry at most " << worst_odometry_error << " m\n";
+  EXPECT_LT(worst_trajectory_error, 0.1);
+  EXPECT_LT(worst_trajectory_error, worst_odometry_error);
   // The covariance is the particle cloud's: symmetric, with positive variances after the motion.
   const Eigen::Matrix3d& covariance = published->value.covariance;
   EXPECT_NEAR((covariance - covariance.transpose()).cwiseAbs().maxCoeff(), 0.0, 1e-12);

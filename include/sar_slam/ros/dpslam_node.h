@@ -132,6 +132,7 @@ class DpSlamNode {
   ros::Publisher particles_pub_;
   ros::Publisher entropy_pub_;
   ros::Publisher submap_pub_;
+  ros::Publisher trajectory_pub_;
   // The services' callbacks; declared before the servers, which take their callbacks off it when
   // they are destroyed.
   ros::CallbackQueue service_queue_;

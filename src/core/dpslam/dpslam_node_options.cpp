@@ -20,6 +20,8 @@ const OptionSchema<DpSlamNodeOptions>& DpSlamNodeOptions::Schema() {
           .Double("transform_tolerance", &O::transform_tolerance, Range::Closed(0.0, 10.0),
                   "map -> odom is stamped this far ahead of the clock, s")
           .Bool("publish_map_to_odom", &O::publish_map_to_odom, "broadcast map -> odom on tf")
+          .Bool("publish_trajectory", &O::publish_trajectory,
+                "publish the best particle's trajectory on /trajectory with each /map update")
           .Int("scan_queue_size", &O::scan_queue_size, Range::Closed(1, 10000),
                "scans kept while waiting for tf; older ones are dropped and counted")
           .Double("diagnostic_period", &O::diagnostic_period, Range::OpenClosed(0.0, 60.0),

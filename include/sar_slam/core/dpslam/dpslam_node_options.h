@@ -30,6 +30,9 @@ struct DpSlamNodeOptions {
   /// finds it (gmapping's tf_delay, amcl's transform_tolerance).
   double transform_tolerance = 0.1;
   bool publish_map_to_odom = true;
+  /// The best particle's trajectory (one pose per scan) on /trajectory with each /map update, as
+  /// the launch's top level does (off when a level above dpslam publishes it).
+  bool publish_trajectory = true;
   /// Scans the tf2_ros::MessageFilter keeps while their odometry is not yet in tf.
   int scan_queue_size = 100;
   /// Seconds between diagnostics (read by diagnostic_updater itself; declared so it is checked).
