@@ -5,8 +5,10 @@
 # and maximum over the seeds per log.
 #   bash bench/dpslam_seeds.sh [SEEDS...]   (default seeds: 0 1 ... 9; build first: make build)
 # LOGS="intel" limits the logs; MAX_LINES=N maps only the first N lines of each CARMEN log (a quick
-# check of the script; the figures then cover a prefix only). Run on an otherwise idle machine: the
-# wall time is the whole offline_mapper process.
+# check of the script; the figures then cover a prefix only). ODOMETRY=scale, drift or both maps the
+# log with that systematic odometry error taken out first (bench/odometry_variant.py; a robustness
+# check: the filter should do at least as well on better odometry). Run on an otherwise idle
+# machine: the wall time is the whole offline_mapper process.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 datasets="${SAR_SLAM_DATASETS:-$(cd "$root/.." && pwd)/shared/datasets}"
@@ -17,7 +19,7 @@ read -r -a logs <<<"${LOGS:-intel aces}"
 work="${BENCH_DIR:-$(mktemp -d /tmp/sar_slam_seeds.XXXXXX)}"
 mkdir -p "$work"
 echo "machine: $(nproc) cores, $(uname -m), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-echo "work folder: $work${MAX_LINES:+ (first $MAX_LINES lines of each log only)}"
+echo "work folder: $work${MAX_LINES:+ (first $MAX_LINES lines of each log only)}${ODOMETRY:+ (odometry without its $ODOMETRY error)}"
 # Median (the mean of the two middle values for an even count), minimum and maximum of stdin's numbers.
 summary() {
   /usr/bin/python3 -c '
@@ -31,6 +33,11 @@ for log in "${logs[@]}"; do
   if [[ -n "${MAX_LINES:-}" ]]; then
     head -n "$MAX_LINES" "$source_log" > "$work/$log.log"
     source_log="$work/$log.log"
+  fi
+  if [[ -n "${ODOMETRY:-}" ]]; then
+    /usr/bin/python3 "$root/bench/odometry_variant.py" "$source_log" "$datasets/laser2d/radish/$log-reference.tum" \
+      "$work/$log-$ODOMETRY.log" "$ODOMETRY"
+    source_log="$work/$log-$ODOMETRY.log"
   fi
   bag="$work/$log.bag"
   "$run" carmen_to_bag "$source_log" "$bag" > /dev/null
@@ -49,6 +56,6 @@ for log in "${logs[@]}"; do
   read -r ate_med ate_min ate_max <<<"$(summary <<<"${ates[*]}")"
   read -r far_med far_min far_max <<<"$(summary <<<"${fars[*]}")"
   read -r wall_med wall_min wall_max <<<"$(summary <<<"${walls[*]}")"
-  echo "RESULT $log seeds=${#seeds[@]} ate median=$ate_med min=$ate_min max=$ate_max" \
+  echo "RESULT $log${ODOMETRY:+ odometry=without-$ODOMETRY} seeds=${#seeds[@]} ate median=$ate_med min=$ate_min max=$ate_max" \
        "far median=$far_med min=$far_min max=$far_max wall median=$wall_med min=$wall_min max=$wall_max"
 done
