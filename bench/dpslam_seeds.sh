@@ -7,7 +7,8 @@
 # LOGS="intel" limits the logs; MAX_LINES=N maps only the first N lines of each CARMEN log (a quick
 # check of the script; the figures then cover a prefix only). ODOMETRY=scale, drift or both maps the
 # log with that systematic odometry error taken out first (bench/odometry_variant.py; a robustness
-# check: the filter should do at least as well on better odometry). Run on an otherwise idle
+# check: the filter should do at least as well on better odometry); ODOMETRY_TERMS="SCALE DRIFT"
+# takes out those values instead of the fitted ones. Run on an otherwise idle
 # machine: the wall time is the whole offline_mapper process.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -36,7 +37,7 @@ for log in "${logs[@]}"; do
   fi
   if [[ -n "${ODOMETRY:-}" ]]; then
     /usr/bin/python3 "$root/bench/odometry_variant.py" "$source_log" "$datasets/laser2d/radish/$log-reference.tum" \
-      "$work/$log-$ODOMETRY.log" "$ODOMETRY"
+      "$work/$log-$ODOMETRY.log" "$ODOMETRY" ${ODOMETRY_TERMS:-}
     source_log="$work/$log-$ODOMETRY.log"
   fi
   bag="$work/$log.bag"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Rewrites the odometry of a CARMEN log without its systematic errors, for robustness runs.
 
-    /usr/bin/python3 bench/odometry_variant.py IN.log REF.tum OUT.log {scale,drift,both}
+    /usr/bin/python3 bench/odometry_variant.py IN.log REF.tum OUT.log {scale,drift,both} [SCALE DRIFT]
 
 The Radish *-noisy-odom.log files were made from the reference by adding odometry drift. Fitted
 against REF.tum over consecutive FLASER lines (stamps matched within 0.01 s), their odometry has a
@@ -9,7 +9,8 @@ scale error (step length = scale x the reference's) and a heading drift per metr
 change = the reference's + drift x step length + a constant). This writes OUT.log with the same
 lines, but each FLASER's odometry re-integrated from steps with the chosen term taken out: `scale`
 divides each step's translation by the scale, `drift` subtracts drift x step length from its
-heading change, `both` does both. The laser pose keeps its offset from the odometry pose; ranges,
+heading change, `both` does both; SCALE and DRIFT (rad/m), when given, replace the fitted values (to
+see how a residual bias of either sign acts). The laser pose keeps its offset from the odometry pose; ranges,
 stamps and every other line are copied. Prints the fitted terms. Not a dataset: the output is made
 at run time in a scratch folder and never stored in the repository.
 """
@@ -84,9 +85,9 @@ def fit(odometry, reference):
 
 
 def main():
-    if len(sys.argv) != 5 or sys.argv[4] not in ("scale", "drift", "both"):
+    if len(sys.argv) not in (5, 7) or sys.argv[4] not in ("scale", "drift", "both"):
         sys.exit(__doc__)
-    src, ref_path, dst, remove = sys.argv[1:]
+    src, ref_path, dst, remove = sys.argv[1:5]
     lines = open(src).read().splitlines(keepends=True)
     odometry = []
     for line in lines:
@@ -95,8 +96,10 @@ def main():
             f, k = parsed
             odometry.append((float(f[k + 6]), tuple(float(v) for v in f[k + 3:k + 6])))
     scale, drift, matched = fit(odometry, read_reference(ref_path))
-    print("odometry_variant: %d steps matched; scale %.5f, heading drift %.5f rad/m; removing %s"
-          % (matched, scale, drift, remove))
+    print("odometry_variant: %d steps matched; scale %.5f, heading drift %.5f rad/m" % (matched, scale, drift))
+    if len(sys.argv) == 7:
+        scale, drift = float(sys.argv[5]), float(sys.argv[6])
+    print("odometry_variant: removing %s (scale %.5f, drift %.5f rad/m)" % (remove, scale, drift))
     divide = scale if remove in ("scale", "both") else 1.0
     per_metre = drift if remove in ("drift", "both") else 0.0
     out = open(dst, "w")
