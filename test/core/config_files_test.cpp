@@ -16,7 +16,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 namespace sar_slam::core {
@@ -89,27 +88,6 @@ std::vector<DeclaredOption> DeclaredOptionsOf(const std::string& name) {
   return out;
 }
 
-std::string ToText(const ParamValue& value) {
-  if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&value)) return std::to_string(*d);
-  if (const auto* s = std::get_if<std::string>(&value)) return *s;
-  std::string text;
-  for (double v : std::get<ParamList>(value)) text += (text.empty() ? "" : ", ") + std::to_string(v);
-  return "[" + text + "]";
-}
-
-// A YAML 30 and a struct's 30.0 are the same value.
-bool SameValue(const ParamValue& a, const ParamValue& b) {
-  const auto number = [](const ParamValue& v) -> std::optional<double> {
-    if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-    if (const auto* d = std::get_if<double>(&v)) return *d;
-    return std::nullopt;
-  };
-  if (number(a) && number(b)) return *number(a) == *number(b);
-  return a == b;
-}
-
 // Both files say "the values below are the defaults". offline_mapper without --config and a node
 // started without the file use the structs' defaults, so a value that differs in the file means
 // the benchmarks and the shipped launch run different filters (the local matcher's prior did,
@@ -124,9 +102,13 @@ TEST(ConfigFiles, EveryValueInAShippedYamlIsTheDefault) {
       const ParamValue* value = params.value().Find(option.key);
       if (value == nullptr || option.info.required) continue;
       ++compared;
-      EXPECT_TRUE(SameValue(*value, option.info.default_value))
-          << "config/" << name << " sets " << option.key << ": " << ToText(*value) << ", the default is "
-          << ToText(option.info.default_value);
+      // Converted as the loaders convert it (a YAML 30 where a double is declared is 30.0).
+      Status status;
+      const std::optional<ParamValue> converted = params_detail::Convert(option.info, option.key, *value, &status);
+      ASSERT_TRUE(converted.has_value()) << status.message();
+      EXPECT_TRUE(*converted == option.info.default_value)
+          << "config/" << name << " sets " << option.key << ": " << FormatValue(*value) << ", the default is "
+          << FormatValue(option.info.default_value);
     }
     EXPECT_GT(compared, 20) << "config/" << name << ": too few options compared; is DeclaredOptionsOf() up to date?";
   }
