@@ -113,7 +113,8 @@ dpslam:
     linear_step: 0.05
     angular_step: 0.01
     # The odometry error prior per step the search weighs poses with (m, rad): the scan alone says
-    # little about a step's length along a corridor.
+    # little about a step's length along a corridor. 0.3 / 0.3 did better on real odometry (loop5,
+    # malaga) and on aces without its simulated drift (BENCHMARKS.md).
     prior_linear_sigma: 0.15
     prior_angular_sigma: 0.1
     min_score: 0.3

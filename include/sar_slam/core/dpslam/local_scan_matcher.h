@@ -39,7 +39,9 @@ struct LocalScanMatcherOptions {
   /// says little): with 0.15 m / 0.1 rad instead of 0.3 / 0.3 the chain's consecutive error on intel
   /// falls by a third, the filter's ATE median over seeds 0-19 on intel from 0.069 to 0.057 m and
   /// its worst aces seed from 0.69 to 0.26 m; loop5 (real odometry) closes less often, 26 of 40
-  /// seeds against 34 (BENCHMARKS.md).
+  /// seeds against 34. Neither value is better on every odometry: with the Radish logs' simulated
+  /// heading drift taken out, 0.3 / 0.3 wins on aces and one intel variant and loses on the other
+  /// (BENCHMARKS.md, "better odometry").
   double prior_linear_sigma = 0.15;
   double prior_angular_sigma = 0.1;
   /// Below this mean field value (0..1) of the matched beams the match is not trusted and the
