@@ -99,6 +99,11 @@ dpslam:
     wide_linear_step: 0.05
     wide_angular_step: 0.02
     wide_refinements: 1
+    # Standard deviations added to every step's motion prior (m, rad). They suit scans 1-3 s
+    # apart; with a fast laser and clean odometry they dominate the step (the 10 Hz demo bag maps
+    # 4.7x better with 0.001 / 0.000316, loop5 closes half as often; BENCHMARKS.md).
+    prior_floor_linear: 0.01
+    prior_floor_angular: 0.0031622776601683794
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).
   local_matcher:

@@ -93,6 +93,36 @@ TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
   EXPECT_LT(posterior_ate, score_only_ate);
 }
 
+// The demo bag's drive (the URG-04LX at 10 Hz, the default odometry drift), its first 600 frames
+// (the first two corridors and a turn), every frame processed. Each 5 cm step's motion prior gets
+// matcher.prior_floor_* added: the default 1 cm and 0.18 deg are several times the step's own
+// noise, and along the corridor, where the walls say nothing, the particles wander by that much
+// per step. A floor of 1 mm and 0.018 deg must bring the error well down.
+TEST(DpSlamFilter, ASmallMotionPriorFloorSuitsAFastLaser) {
+  const DemoScenario demo = OfficeLoopDemo();
+  DriveOptions drive;
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  frames.resize(std::min<std::size_t>(frames.size(), 600));
+  const auto run = [&](double floor_linear, double floor_angular) {
+    DpSlamOptions options;
+    options.particles = 8;
+    options.matcher.prior_floor_linear = floor_linear;
+    options.matcher.prior_floor_angular = floor_angular;
+    DpSlamFilter filter(options, 42);
+    Trajectory2D truth;
+    for (const DriveFrame& frame : frames) {
+      filter.AddScan(frame.scan, frame.odom, drive.laser_mount);
+      truth.emplace_back(frame.stamp, frame.truth);
+    }
+    return EvaluateTrajectory(truth, filter.BestTrajectory()).ate_rmse;
+  };
+  const DpSlamOptions defaults;
+  const double default_ate = run(defaults.matcher.prior_floor_linear, defaults.matcher.prior_floor_angular);
+  const double small_ate = run(0.001, 0.00031622776601683794);
+  std::cout << "ATE with the default floor " << default_ate << " m, with 1 mm / 0.018 deg " << small_ate << " m\n";
+  EXPECT_LT(small_ate, default_ate / 2.0);
+}
+
 // Exact odometry that jumps `offset` m along both world axes (a wheel slip) at frame 150, with the
 // local matcher off: the particle's scan then lands that far beside the walls it mapped, whichever
 // way they run. Returns the mean error of the best trajectory's displacement from its pose before

@@ -37,7 +37,11 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
                   "first translation step of the wide climb, m")
           .Double("wide_angular_step", &O::wide_angular_step, Range::OpenClosed(0.0, 0.5),
                   "first rotation step of the wide climb, rad")
-          .Int("wide_refinements", &O::wide_refinements, Range::Closed(0, 10), "times the wide climb's steps are halved");
+          .Int("wide_refinements", &O::wide_refinements, Range::Closed(0, 10), "times the wide climb's steps are halved")
+          .Double("prior_floor_linear", &O::prior_floor_linear, Range::OpenClosed(0.0, 1.0),
+                  "standard deviation added to every step's motion prior in x and y, m")
+          .Double("prior_floor_angular", &O::prior_floor_angular, Range::OpenClosed(0.0, 1.0),
+                  "standard deviation added to every step's motion prior in heading, rad");
   return schema;
 }
 

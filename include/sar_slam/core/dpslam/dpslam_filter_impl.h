@@ -165,8 +165,9 @@ typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
     const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   rotation.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(previous.theta).toRotationMatrix();
-  // A floor (1 cm, 0.2 deg) keeps the information finite when the robot stands still.
-  const Eigen::Matrix3d floor = Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal();
+  // The floor keeps the information finite when the robot stands still (matcher.prior_floor_*).
+  const double fl = options_.matcher.prior_floor_linear, fa = options_.matcher.prior_floor_angular;
+  const Eigen::Matrix3d floor = Eigen::Vector3d(fl * fl, fl * fl, fa * fa).asDiagonal();
   return {previous * increment, (rotation * step_covariance * rotation.transpose() + floor).inverse()};
 }
 
