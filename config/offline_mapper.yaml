@@ -99,9 +99,10 @@ dpslam:
     wide_linear_step: 0.05
     wide_angular_step: 0.02
     wide_refinements: 1
-    # Standard deviations added to every step's motion prior (m, rad). They suit scans 1-3 s
-    # apart; with a fast laser and clean odometry they dominate the step (the 10 Hz demo bag maps
-    # 4.7x better with 0.001 / 0.000316, loop5 closes half as often; BENCHMARKS.md).
+    # Standard deviations added to every step's motion prior (m, rad): odometry noise that does
+    # not shrink with the step, as loop5's real odometry at 5 Hz has. The demo bag's clean simulated
+    # odometry has none: it maps 4.7x better with 0.001 / 0.000316, but loop5 then closes half as
+    # often (BENCHMARKS.md).
     prior_floor_linear: 0.01
     prior_floor_angular: 0.0031622776601683794
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:

@@ -94,11 +94,12 @@ struct ScanMatcherOptions {
   int wide_refinements = 1;         ///< times the wide climb's steps are halved
   /// Standard deviations added to every step's motion prior (and so to the posterior the particles
   /// are drawn from), in x and y and in heading: they keep its information finite when the robot
-  /// stands still, and they act as odometry noise that does not scale with the step. 1 cm and
-  /// sqrt(1e-5) rad (0.18 deg) suit the Radish logs and loop5 (1-3 s between scans). For a fast
-  /// laser with clean odometry they dominate the step: on the 10 Hz demo bag 1 mm and 0.000316 rad
-  /// bring the ATE of seed 1 from 0.235 to 0.050 m, but loop5 then closes on 13 of 40 seeds
-  /// instead of 26 (BENCHMARKS.md, "the motion prior's floor").
+  /// stands still, and they act as odometry noise that does not shrink with the step. 1 cm and
+  /// sqrt(1e-5) rad (0.18 deg) suit the Radish logs (3 s between scans) and loop5 (real odometry,
+  /// 5 Hz, 11 cm steps). On the demo bag's clean simulated odometry (10 Hz, noise proportional to
+  /// the distance) they dominate each 5 cm step: 1 mm and 0.000316 rad bring the ATE of seed 1
+  /// from 0.235 to 0.050 m, but loop5 then closes on 13 of 40 seeds instead of 26 (BENCHMARKS.md,
+  /// "the motion prior's floor").
   double prior_floor_linear = 0.01;
   double prior_floor_angular = 0.0031622776601683794;
 
