@@ -10,29 +10,31 @@
 namespace sar_slam::core {
 namespace {
 
+// The first `count` frames of the demo world's office loop driven with `drive`.
+std::vector<DriveFrame> OfficeLoopFrames(const DriveOptions& drive, std::size_t count) {
+  const DemoScenario demo = OfficeLoopDemo();
+  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  frames.resize(std::min(count, frames.size()));
+  return frames;
+}
+
 // The first `count` frames of the demo world's office loop driven with a 3 % odometry scale error
 // (drive seed `seed`); *drive receives the drive options (the laser mount).
 std::vector<DriveFrame> DriftingOfficeLoop(std::uint64_t seed, std::size_t count, DriveOptions* drive) {
-  const DemoScenario demo = OfficeLoopDemo();
   drive->drift.scale_error = 0.03;
   drive->seed = seed;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, *drive);
-  frames.resize(std::min(count, frames.size()));
-  return frames;
+  return OfficeLoopFrames(*drive, count);
 }
 
 // The first 400 frames (the first two corridors, ~25 m) of the demo office world driven with
 // strongly drifting odometry (3 % scale, 2 deg/m heading bias) and `laser`; *drive receives the
 // drive options (the laser mount).
 std::vector<DriveFrame> StronglyDriftingCorridors(const LaserProfile& laser, DriveOptions* drive) {
-  const DemoScenario demo = OfficeLoopDemo();
   drive->drift.scale_error = 0.03;
   drive->drift.heading_bias_per_metre = 0.035;
   drive->seed = 3;
   drive->laser = laser;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, *drive);
-  frames.resize(std::min<std::size_t>(frames.size(), 400));
-  return frames;
+  return OfficeLoopFrames(*drive, 400);
 }
 
 // Those corridors seen by a long-range laser (SICK LMS200): the filter must recover the true
@@ -99,10 +101,8 @@ TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
 // noise, and along the corridor, where the walls say nothing, the particles wander by that much
 // per step. A floor of 1 mm and 0.018 deg must bring the error well down.
 TEST(DpSlamFilter, ASmallMotionPriorFloorSuitsAFastLaser) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(std::min<std::size_t>(frames.size(), 600));
+  const DriveOptions drive;
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 600);
   const auto run = [&](double floor_linear, double floor_angular) {
     DpSlamOptions options;
     options.particles = 8;
@@ -128,12 +128,10 @@ TEST(DpSlamFilter, ASmallMotionPriorFloorSuitsAFastLaser) {
 // way they run. Returns the mean error of the best trajectory's displacement from its pose before
 // the jump, against the truth's, over the 75 scans after the jump.
 double ErrorAfterAnOdometryJump(double wide_gate, double offset) {
-  const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
   drive.drift = OdometryDrift{0.0, 0.0, 0.0, 0.0, 0.0};
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
   constexpr std::size_t kJump = 150;
-  frames.resize(std::min<std::size_t>(frames.size(), 2 * kJump));
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 2 * kJump);
   DpSlamOptions options;
   options.particles = 1;
   options.local_matcher.enabled = false;
@@ -178,10 +176,8 @@ TEST(DpSlamFilter, WideClimbPullsBackAParticleBesideItsMap) {
 }
 
 TEST(DpSlamFilter, SameSeedSameTrajectory) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  frames.resize(60);
+  const DriveOptions drive;
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 60);
   DpSlamOptions options;
   options.particles = 4;
   DpSlamFilter a(options, 9), b(options, 9);
@@ -274,9 +270,8 @@ TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
 }
 
 TEST(DpSlamFilter, BadStateFilesAreRefusedAndLeaveTheFilterUnchanged) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  const DriveOptions drive;
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 30);
   DpSlamOptions options;
   options.particles = 3;
   DpSlamFilter source(options, 1);
