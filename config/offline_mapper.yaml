@@ -100,11 +100,17 @@ dpslam:
     wide_angular_step: 0.02
     wide_refinements: 1
     # Standard deviations added to every step's motion prior (m, rad): odometry noise that does
-    # not shrink with the step, as loop5's real odometry at 5 Hz has. The demo bag's clean simulated
-    # odometry has none: it maps 4.7x better with 0.001 / 0.000316, but loop5 then closes half as
-    # often (BENCHMARKS.md).
+    # not shrink with the step, as loop5's real odometry at 5 Hz has. With prior_floor_adaptive
+    # they are the ceiling: the floor is estimated from the local matcher's corrections of the
+    # odometry over the last prior_floor_window steps, within [prior_floor_min_*, prior_floor_*].
+    # On the Radish logs it stays at the ceiling; on the demo bag's clean simulated odometry it
+    # falls to 1 mm and the ATE from 0.235 to 0.076 m (BENCHMARKS.md, "the floor from the data").
     prior_floor_linear: 0.01
     prior_floor_angular: 0.0031622776601683794
+    prior_floor_adaptive: true
+    prior_floor_window: 200
+    prior_floor_min_linear: 0.001
+    prior_floor_min_angular: 0.000316
   # Correlative matching of each scan to the last scans (Olson 2009) before the particles sample:
   # corrects the odometry increment they start from (core/dpslam/local_scan_matcher.h).
   local_matcher:

@@ -240,6 +240,7 @@ void DpSlamNode::Process(const core::ScanInput& input) {
     stats_.particles = particles.size();
     stats_.effective_sample_size = filter_->last_effective_sample_size();
     stats_.resamplings = filter_->resamplings();
+    stats_.prior_floor = filter_->prior_floor();
     // gmapping's convention: map -> odom places the odometry under the best particle's pose.
     map_to_odom_ = best * input.odom_pose.inverse();
   }
@@ -444,6 +445,8 @@ void DpSlamNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("particles", s.particles);
   status.add("effective sample size", s.effective_sample_size);
   status.add("resamplings", s.resamplings);
+  status.add("motion prior floor m", s.prior_floor.linear);
+  status.add("motion prior floor rad", s.prior_floor.angular);
 }
 
 }  // namespace sar_slam::ros_bridge

@@ -97,30 +97,36 @@ TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
 
 // The demo bag's drive (the URG-04LX at 10 Hz, the default odometry drift), its first 600 frames
 // (the first two corridors and a turn), every frame processed. Each 5 cm step's motion prior gets
-// matcher.prior_floor_* added: the default 1 cm and 0.18 deg are several times the step's own
-// noise, and along the corridor, where the walls say nothing, the particles wander by that much
-// per step. A floor of 1 mm and 0.018 deg must bring the error well down.
-TEST(DpSlamFilter, ASmallMotionPriorFloorSuitsAFastLaser) {
+// matcher.prior_floor_* added. The fixed 1 cm and 0.18 deg are several times the step's own noise,
+// and along the corridor, where the walls say nothing, the particles wander by that much per step.
+// The floor estimated from the local matcher's corrections (the default) must fall well below it
+// on this clean odometry and bring the error well down.
+TEST(DpSlamFilter, TheFloorEstimatedFromTheDataSuitsAFastLaser) {
   const DriveOptions drive;
   const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 600);
-  const auto run = [&](double floor_linear, double floor_angular) {
+  const auto run = [&](bool adaptive, PriorFloor* floor) {
     DpSlamOptions options;
     options.particles = 8;
-    options.matcher.prior_floor_linear = floor_linear;
-    options.matcher.prior_floor_angular = floor_angular;
+    options.matcher.prior_floor_adaptive = adaptive;
     DpSlamFilter filter(options, 42);
     Trajectory2D truth;
     for (const DriveFrame& frame : frames) {
       filter.AddScan(frame.scan, frame.odom, drive.laser_mount);
       truth.emplace_back(frame.stamp, frame.truth);
     }
+    *floor = filter.prior_floor();
     return EvaluateTrajectory(truth, filter.BestTrajectory()).ate_rmse;
   };
-  const DpSlamOptions defaults;
-  const double default_ate = run(defaults.matcher.prior_floor_linear, defaults.matcher.prior_floor_angular);
-  const double small_ate = run(0.001, 0.00031622776601683794);
-  std::cout << "ATE with the default floor " << default_ate << " m, with 1 mm / 0.018 deg " << small_ate << " m\n";
-  EXPECT_LT(small_ate, default_ate / 2.0);
+  PriorFloor fixed, estimated;
+  const double fixed_ate = run(false, &fixed);
+  const double estimated_ate = run(true, &estimated);
+  std::cout << "ATE with the fixed floor (" << fixed.linear << " m, " << fixed.angular << " rad) " << fixed_ate
+            << " m, with the estimated one (" << estimated.linear << " m, " << estimated.angular << " rad) "
+            << estimated_ate << " m\n";
+  const ScanMatcherOptions defaults;
+  EXPECT_EQ(fixed.linear, defaults.prior_floor_linear);
+  EXPECT_LT(estimated.linear, 0.3 * defaults.prior_floor_linear);
+  EXPECT_LT(estimated_ate, fixed_ate / 2.0);
 }
 
 // Exact odometry that jumps `offset` m along both world axes (a wheel slip) at frame 150, with the

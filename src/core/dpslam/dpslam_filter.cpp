@@ -39,9 +39,23 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
                   "first rotation step of the wide climb, rad")
           .Int("wide_refinements", &O::wide_refinements, Range::Closed(0, 10), "times the wide climb's steps are halved")
           .Double("prior_floor_linear", &O::prior_floor_linear, Range::OpenClosed(0.0, 1.0),
-                  "standard deviation added to every step's motion prior in x and y, m")
+                  "standard deviation added to every step's motion prior in x and y, m (the ceiling with prior_floor_adaptive)")
           .Double("prior_floor_angular", &O::prior_floor_angular, Range::OpenClosed(0.0, 1.0),
-                  "standard deviation added to every step's motion prior in heading, rad");
+                  "standard deviation added to every step's motion prior in heading, rad (the ceiling with prior_floor_adaptive)")
+          .Bool("prior_floor_adaptive", &O::prior_floor_adaptive,
+                "estimate the floor from the local matcher's corrections, at most prior_floor_*")
+          .Int("prior_floor_window", &O::prior_floor_window, Range::Closed(1, 100000),
+               "corrections the floor's estimate is taken over (prior_floor_adaptive)")
+          .Double("prior_floor_min_linear", &O::prior_floor_min_linear, Range::OpenClosed(0.0, 1.0),
+                  "least linear floor the estimate gives, m (prior_floor_adaptive)")
+          .Double("prior_floor_min_angular", &O::prior_floor_min_angular, Range::OpenClosed(0.0, 1.0),
+                  "least angular floor the estimate gives, rad (prior_floor_adaptive)")
+          .Rule("prior_floor_min_* at most prior_floor_*",
+                {"prior_floor_min_linear", "prior_floor_linear", "prior_floor_min_angular", "prior_floor_angular"},
+                [](const O& o) {
+                  return o.prior_floor_min_linear <= o.prior_floor_linear &&
+                         o.prior_floor_min_angular <= o.prior_floor_angular;
+                });
   return schema;
 }
 
@@ -74,7 +88,7 @@ const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
 namespace {
 
 // The first bytes of a state file; the version changes whenever the layout does.
-constexpr char kStateTag[] = "sar_slam dpslam state v1";
+constexpr char kStateTag[] = "sar_slam dpslam state v2";
 
 void PutPose(BinaryWriter& out, const Pose2D& p) {
   out.Put(p.x);
@@ -108,6 +122,7 @@ Status BasicDpSlamFilter<Grid>::SaveState(std::ostream& stream) const {
   out.Put<std::uint64_t>(scans_processed_);
   out.Put(last_ess_);
   local_matcher_.Save(out);
+  prior_floor_estimate_.Save(out);
   grid_.Save(out);
   // The trajectories are lists that share their tails: write every link once, oldest first, each
   // naming its predecessor by index. A particle's walk stops at the first link an earlier particle
@@ -171,6 +186,8 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   LocalScanMatcher local_matcher(options_.local_matcher);
   if (in.failed()) return in.status();
   if (Status s = local_matcher.Load(in); !s.ok()) return s;
+  PriorFloorEstimate prior_floor_estimate(static_cast<std::size_t>(options_.matcher.prior_floor_window));
+  if (Status s = prior_floor_estimate.Load(in); !s.ok()) return s;
   Result<Grid> grid = Grid::Load(in);
   if (!grid.ok()) return grid.status();
   std::vector<std::shared_ptr<const PoseLink>> links(in.GetCount("trajectory links", std::uint64_t{1} << 32));
@@ -211,6 +228,7 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   scans_processed_ = scans;
   last_ess_ = ess;
   local_matcher_ = std::move(local_matcher);
+  prior_floor_estimate_ = std::move(prior_floor_estimate);
   grid_ = std::move(grid).value();
   particles_ = std::move(loaded);
   return Status::Ok();

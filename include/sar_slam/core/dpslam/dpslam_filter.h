@@ -31,6 +31,7 @@
 #include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
 #include "sar_slam/core/dpslam/penetration_model.h"
+#include "sar_slam/core/dpslam/prior_floor_estimate.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
 #include "sar_slam/core/geometry/stamped_pose2d.h"
 #include "sar_slam/core/grid/map_data.h"
@@ -97,11 +98,23 @@ struct ScanMatcherOptions {
   /// stands still, and they act as odometry noise that does not shrink with the step. 1 cm and
   /// sqrt(1e-5) rad (0.18 deg) suit the Radish logs (3 s between scans) and loop5 (real odometry,
   /// 5 Hz, 11 cm steps). On the demo bag's clean simulated odometry (10 Hz, noise proportional to
-  /// the distance) they dominate each 5 cm step: 1 mm and 0.000316 rad bring the ATE of seed 1
-  /// from 0.235 to 0.050 m, but loop5 then closes on 13 of 40 seeds instead of 26 (BENCHMARKS.md,
-  /// "the motion prior's floor").
+  /// the distance) they dominate each 5 cm step: fixed, they give the demo's seed 1 an ATE of
+  /// 0.235 m. With prior_floor_adaptive (below) they are the ceiling of the floor estimated from
+  /// the data, which falls to 1 mm there: 0.076 m (BENCHMARKS.md, "the floor from the data").
   double prior_floor_linear = 0.01;
   double prior_floor_angular = 0.0031622776601683794;
+  /// Estimate the floor from the data (prior_floor_estimate.h): the spread of the local matcher's
+  /// corrections of the odometry over the last prior_floor_window steps, held between
+  /// prior_floor_min_* and prior_floor_*, which it starts from and which are its ceiling. The
+  /// corrections measure the raw odometry's error, but the increment the particles start from is
+  /// the corrected one: on intel and aces the spread is 1 cm and 0.009 rad, and a fixed 0.0085 rad
+  /// floor there raised the ATE medians of seeds 0-9 (intel 0.056 -> 0.062 m, aces 0.161 -> 0.170
+  /// m). So the estimate only lowers the floor, for odometry cleaner than the ceiling. On the
+  /// Radish logs it stays at the ceiling (the same trajectories to the byte); loop5 closes as often.
+  bool prior_floor_adaptive = true;
+  int prior_floor_window = 200;            ///< corrections the estimate is taken over
+  double prior_floor_min_linear = 0.001;   ///< m, the least floor the estimate gives
+  double prior_floor_min_angular = 0.000316;  ///< rad
 
   static const OptionSchema<ScanMatcherOptions>& Schema();
 };
@@ -184,6 +197,9 @@ class BasicDpSlamFilter {
   /// shared_insertions().
   std::size_t wide_climbs() const;
   double last_effective_sample_size() const { return last_ess_; }
+  /// The floor the next step's motion prior gets (matcher.prior_floor_*; estimated from the data
+  /// with matcher.prior_floor_adaptive).
+  PriorFloor prior_floor() const;
 
  private:
   // A persistent list of poses, shared between particles that descend from one another.
@@ -252,7 +268,8 @@ class BasicDpSlamFilter {
   // The share of the endpoints at `base` whose field is above the log field's floor.
   double Support(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
                  const Pose2D& mount) const;
-  MotionPrior PriorOf(const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const;
+  MotionPrior PriorOf(const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance,
+                      const PriorFloor& floor) const;
   // Hill climbing of `objective` from `start` over the six axis moves, the steps halved
   // `refinements` times when no move improves (bounded by matcher.max_iterations moves).
   template <typename Objective>
@@ -289,6 +306,7 @@ class BasicDpSlamFilter {
   std::mt19937_64 rng_;
   LocalScanMatcher local_matcher_;
   Pose2D local_pose_;  // the local matcher's pose of the last scan, in its own frame
+  PriorFloorEstimate prior_floor_estimate_;  // from the local matcher's corrections
   Grid grid_;
   mutable std::vector<Scratch> scratch_;  // one per thread
   std::vector<Particle> particles_;

@@ -36,6 +36,7 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
       observation_(options.observation),
       rng_(seed),
       local_matcher_(options.local_matcher, Threads()),
+      prior_floor_estimate_(static_cast<std::size_t>(options.matcher.prior_floor_window)),
       grid_(options.resolution),
       scratch_(static_cast<std::size_t>(Threads())) {}
 
@@ -162,11 +163,12 @@ double BasicDpSlamFilter<Grid>::Support(MatchCache& cache, const Pose2D& base,
 
 template <typename Grid>
 typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
-    const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance) const {
+    const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance,
+    const PriorFloor& floor_sigma) const {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   rotation.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(previous.theta).toRotationMatrix();
   // The floor keeps the information finite when the robot stands still (matcher.prior_floor_*).
-  const double fl = options_.matcher.prior_floor_linear, fa = options_.matcher.prior_floor_angular;
+  const double fl = floor_sigma.linear, fa = floor_sigma.angular;
   const Eigen::Matrix3d floor = Eigen::Vector3d(fl * fl, fl * fl, fa * fa).asDiagonal();
   return {previous * increment, (rotation * step_covariance * rotation.transpose() + floor).inverse()};
 }
@@ -280,6 +282,14 @@ std::size_t BasicDpSlamFilter<Grid>::wide_climbs() const {
 }
 
 template <typename Grid>
+PriorFloor BasicDpSlamFilter<Grid>::prior_floor() const {
+  const ScanMatcherOptions& o = options_.matcher;
+  const PriorFloor ceiling{o.prior_floor_linear, o.prior_floor_angular};
+  if (!o.prior_floor_adaptive) return ceiling;
+  return prior_floor_estimate_.Floor({o.prior_floor_min_linear, o.prior_floor_min_angular}, ceiling);
+}
+
+template <typename Grid>
 int BasicDpSlamFilter<Grid>::Threads() const {
   return options_.threads > 0 ? options_.threads : omp_get_num_procs();
 }
@@ -344,9 +354,14 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     return;
   }
 
-  // 1. The odometry increment, corrected by matching the scan against the last few scans.
+  // 1. The odometry increment, corrected by matching the scan against the last few scans; the
+  //    correction goes into the estimate of the motion prior's floor.
   const Pose2D local_previous = local_pose_;
-  local_pose_ = local_matcher_.Update(scan, mount, local_previous * Between(last_odom_, odom_pose)).pose;
+  const Pose2D predicted = local_previous * Between(last_odom_, odom_pose);
+  const LocalMatchResult local = local_matcher_.Update(scan, mount, predicted);
+  local_pose_ = local.pose;
+  if (local.accepted) prior_floor_estimate_.Add(Between(predicted, local_pose_));
+  const PriorFloor floor = prior_floor();
   // 2. Each particle's sample of that increment; drawn in order so the result is the same for any
   //    thread count. The matcher's prior is the motion model's Gaussian around the increment.
   const Pose2D increment = Between(local_previous, local_pose_);
@@ -362,7 +377,7 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   //    covariance and weight, and only their draws around the top differ.
   const bool from_prediction = sample_posterior && options_.matcher.climb_from_prediction;
   for (Particle& p : particles_) {
-    priors.push_back(PriorOf(p.pose, increment, step_covariance));
+    priors.push_back(PriorOf(p.pose, increment, step_covariance, floor));
     p.pose = from_prediction ? priors.back().mean : motion_.Sample(p.pose, local_previous, local_pose_, rng_);
     if (sample_posterior) {
       const double u = standard_normal(rng_), v = standard_normal(rng_), w = standard_normal(rng_);
