@@ -97,7 +97,7 @@ dpslam:
     # they are the ceiling: the floor is estimated from the local matcher's corrections of the
     # odometry over the last prior_floor_window steps, within [prior_floor_min_*, prior_floor_*].
     # On the Radish logs it stays at the ceiling; on the demo bag's clean simulated odometry it
-    # falls to 1 mm and the ATE from 0.235 to 0.076 m (BENCHMARKS.md, "the floor from the data").
+    # falls to 1 mm and the ATE from 0.235 to 0.082 m (BENCHMARKS.md, "the floor from the data").
     prior_floor_linear: 0.01
     prior_floor_angular: 0.0031622776601683794
     prior_floor_adaptive: true

@@ -129,6 +129,30 @@ TEST(DpSlamFilter, TheFloorEstimatedFromTheDataSuitsAFastLaser) {
   EXPECT_LT(estimated_ate, fixed_ate / 2.0);
 }
 
+// Noisy odometry (2 cm and 0.6 deg a 5 cm step at random) for 100 frames of the demo drive, then
+// the robot stands still for 300 scans. The floor estimated while driving must survive the stop:
+// the scans of a robot that does not move match with no correction at all, and counted they
+// would bring the floor down to its least value for the drive after the stop.
+TEST(DpSlamFilter, AStopDoesNotLowerTheEstimatedFloor) {
+  DriveOptions drive;
+  drive.drift.noise_per_metre = 0.1;
+  drive.drift.heading_noise_per_metre = 0.05;
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 100);
+  DpSlamOptions options;
+  options.particles = 4;
+  DpSlamFilter filter(options, 8);
+  for (const DriveFrame& frame : frames) filter.AddScan(frame.scan, frame.odom, drive.laser_mount);
+  const PriorFloor driving = filter.prior_floor();
+  EXPECT_GT(driving.linear, 2.0 * options.matcher.prior_floor_min_linear);
+  LaserScan still = frames.back().scan;
+  for (int i = 0; i < 300; ++i) {
+    still.stamp += 0.1;
+    filter.AddScan(still, frames.back().odom, drive.laser_mount);
+  }
+  EXPECT_EQ(filter.prior_floor().linear, driving.linear);
+  EXPECT_EQ(filter.prior_floor().angular, driving.angular);
+}
+
 // Exact odometry that jumps `offset` m along both world axes (a wheel slip) at frame 150, with the
 // local matcher off: the particle's scan then lands that far beside the walls it mapped, whichever
 // way they run. Returns the mean error of the best trajectory's displacement from its pose before

@@ -8,12 +8,17 @@
 namespace sar_slam::core {
 namespace {
 
+// A 5 cm step straight ahead: the robot moved.
+const Pose2D kStep(0.05, 0.0, 0.0);
+
 // `count` seeded Gaussian corrections with standard deviations `sx`, `sy` (m) and `sa` (rad).
 void AddGaussian(PriorFloorEstimate& estimate, std::size_t count, double sx, double sy, double sa,
                  std::uint32_t seed) {
   std::mt19937 prng(seed);
   std::normal_distribution<double> unit;
-  for (std::size_t i = 0; i < count; ++i) estimate.Add(Pose2D(sx * unit(prng), sy * unit(prng), sa * unit(prng)));
+  for (std::size_t i = 0; i < count; ++i) {
+    estimate.Add(Pose2D(sx * unit(prng), sy * unit(prng), sa * unit(prng)), kStep);
+  }
 }
 
 TEST(PriorFloorEstimate, SpreadIsTheStandardDeviationOfGaussianCorrections) {
@@ -34,9 +39,9 @@ TEST(PriorFloorEstimate, OutliersMoveTheSpreadLittle) {
   std::uniform_real_distribution<double> wild(-0.5, 0.5);
   for (int i = 0; i < 1000; ++i) {
     if (i % 10 == 0) {
-      estimate.Add(Pose2D(wild(prng), wild(prng), wild(prng)));
+      estimate.Add(Pose2D(wild(prng), wild(prng), wild(prng)), kStep);
     } else {
-      estimate.Add(Pose2D(0.003 * unit(prng), 0.003 * unit(prng), 0.002 * unit(prng)));
+      estimate.Add(Pose2D(0.003 * unit(prng), 0.003 * unit(prng), 0.002 * unit(prng)), kStep);
     }
   }
   const Eigen::Vector3d spread = estimate.Spread();
@@ -58,7 +63,7 @@ TEST(PriorFloorEstimate, FloorIsTheCeilingUntilEnoughCorrectionsThenTheClampedSp
   EXPECT_EQ(floor.angular, estimate.Spread().z());
 
   PriorFloorEstimate exact(100);
-  for (int i = 0; i < 100; ++i) exact.Add(Pose2D());  // a matcher that never moved the odometry
+  for (int i = 0; i < 100; ++i) exact.Add(Pose2D(), kStep);  // a matcher that never moved the odometry
   EXPECT_EQ(exact.Floor(lowest, highest).linear, lowest.linear);
   EXPECT_EQ(exact.Floor(lowest, highest).angular, lowest.angular);
 
@@ -66,6 +71,19 @@ TEST(PriorFloorEstimate, FloorIsTheCeilingUntilEnoughCorrectionsThenTheClampedSp
   AddGaussian(rough, 100, 0.05, 0.05, 0.05, 13);
   EXPECT_EQ(rough.Floor(lowest, highest).linear, highest.linear);
   EXPECT_EQ(rough.Floor(lowest, highest).angular, highest.angular);
+}
+
+TEST(PriorFloorEstimate, StepsWithoutMotionDoNotCount) {
+  // A drive, then a long stop (the matcher's corrections there are nothing): the stop must not
+  // fill the window with zeros. A turn on the spot moves, and counts.
+  PriorFloorEstimate estimate(200);
+  AddGaussian(estimate, 200, 0.004, 0.004, 0.002, 51);
+  const Eigen::Vector3d driving = estimate.Spread();
+  for (int i = 0; i < 1000; ++i) EXPECT_FALSE(estimate.Add(Pose2D(), Pose2D(0.0002, 0.0, 0.0005)));
+  EXPECT_EQ(estimate.Spread(), driving);
+  EXPECT_TRUE(estimate.Add(Pose2D(), Pose2D(0.0, 0.0, -0.02)));
+  EXPECT_TRUE(estimate.Add(Pose2D(), Pose2D(0.0, 0.0015, 0.0)));
+  EXPECT_EQ(estimate.size(), 200u);
 }
 
 TEST(PriorFloorEstimate, ForgetsCorrectionsOlderThanItsWindow) {

@@ -8,9 +8,13 @@ namespace sar_slam::core {
 
 PriorFloorEstimate::PriorFloorEstimate(std::size_t window) : window_(std::max<std::size_t>(window, 1)) {}
 
-void PriorFloorEstimate::Add(const Pose2D& correction) {
+bool PriorFloorEstimate::Add(const Pose2D& correction, const Pose2D& odometry_step) {
+  if (std::hypot(odometry_step.x, odometry_step.y) < kMovedLinear && std::abs(odometry_step.theta) < kMovedAngular) {
+    return false;
+  }
   corrections_.emplace_back(correction.x, correction.y, correction.theta);
   while (corrections_.size() > window_) corrections_.pop_front();
+  return true;
 }
 
 Eigen::Vector3d PriorFloorEstimate::Spread() const {

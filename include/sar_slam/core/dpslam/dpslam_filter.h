@@ -100,17 +100,18 @@ struct ScanMatcherOptions {
   /// 5 Hz, 11 cm steps). On the demo bag's clean simulated odometry (10 Hz, noise proportional to
   /// the distance) they dominate each 5 cm step: fixed, they give the demo's seed 1 an ATE of
   /// 0.235 m. With prior_floor_adaptive (below) they are the ceiling of the floor estimated from
-  /// the data, which falls to 1 mm there: 0.076 m (BENCHMARKS.md, "the floor from the data").
+  /// the data, which falls to 1 mm there: 0.082 m (BENCHMARKS.md, "the floor from the data").
   double prior_floor_linear = 0.01;
   double prior_floor_angular = 0.0031622776601683794;
   /// Estimate the floor from the data (prior_floor_estimate.h): the spread of the local matcher's
-  /// corrections of the odometry over the last prior_floor_window steps, held between
+  /// corrections of the odometry over the last prior_floor_window steps that moved, held between
   /// prior_floor_min_* and prior_floor_*, which it starts from and which are its ceiling. The
   /// corrections measure the raw odometry's error, but the increment the particles start from is
   /// the corrected one: on intel and aces the spread is 1 cm and 0.009 rad, and a fixed 0.0085 rad
   /// floor there raised the ATE medians of seeds 0-9 (intel 0.056 -> 0.062 m, aces 0.161 -> 0.170
   /// m). So the estimate only lowers the floor, for odometry cleaner than the ceiling. On the
-  /// Radish logs it stays at the ceiling (the same trajectories to the byte); loop5 closes as often.
+  /// Radish logs it stays at the ceiling (the same trajectories to the byte); loop5 closes about
+  /// as often.
   bool prior_floor_adaptive = true;
   int prior_floor_window = 200;            ///< corrections the estimate is taken over
   double prior_floor_min_linear = 0.001;   ///< m, the least floor the estimate gives

@@ -357,10 +357,11 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   // 1. The odometry increment, corrected by matching the scan against the last few scans; the
   //    correction goes into the estimate of the motion prior's floor.
   const Pose2D local_previous = local_pose_;
-  const Pose2D predicted = local_previous * Between(last_odom_, odom_pose);
+  const Pose2D odometry_step = Between(last_odom_, odom_pose);
+  const Pose2D predicted = local_previous * odometry_step;
   const LocalMatchResult local = local_matcher_.Update(scan, mount, predicted);
   local_pose_ = local.pose;
-  if (local.accepted) prior_floor_estimate_.Add(Between(predicted, local_pose_));
+  if (local.accepted) prior_floor_estimate_.Add(Between(predicted, local_pose_), odometry_step);
   const PriorFloor floor = prior_floor();
   // 2. Each particle's sample of that increment; drawn in order so the result is the same for any
   //    thread count. The matcher's prior is the motion model's Gaussian around the increment.

@@ -7,7 +7,10 @@
 //
 // The spread is robust (1.4826 times the median absolute correction, the standard deviation of a
 // Gaussian without its outliers: a failed match or a wheel slip moves it little) and taken over a
-// window of the last corrections, so it follows a robot that drives from a floor onto rubble.
+// window of the last corrections, so it follows a robot that drives from a floor onto rubble. Only
+// steps in which the odometry moved count: a robot standing still (at a victim, waiting for the
+// operator) gets corrections of nothing, and a long stop would otherwise fill the window with
+// zeros and tighten the prior for the drive after it.
 #pragma once
 
 #include "sar_slam/core/common/binary_io.h"
@@ -35,9 +38,14 @@ class PriorFloorEstimate {
   /// Keeps the last `window` corrections (at least 1).
   explicit PriorFloorEstimate(std::size_t window);
 
+  /// A step moved when its odometry increment is at least this long or turns at least this much.
+  static constexpr double kMovedLinear = 0.001;   ///< m
+  static constexpr double kMovedAngular = 0.001;  ///< rad
+
   /// One step's correction: the local matcher's pose of the scan seen from the odometry's
-  /// prediction of it (Between(predicted, matched)).
-  void Add(const Pose2D& correction);
+  /// prediction of it (Between(predicted, matched)), kept when `odometry_step` (the odometry's
+  /// increment over the step) moved. @return whether it was kept.
+  bool Add(const Pose2D& correction, const Pose2D& odometry_step);
   std::size_t size() const { return corrections_.size(); }
 
   /// 1.4826 times the median absolute correction in x, in y and in heading (zero when empty).
