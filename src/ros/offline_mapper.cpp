@@ -103,8 +103,8 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"shared_insertions\": " << r.shared_insertions << ",\n"
       << "  \"shared_proposals\": " << r.shared_proposals << ",\n"
       << "  \"wide_climbs\": " << r.wide_climbs << ",\n"
-      << "  \"prior_floor_linear\": " << r.prior_floor_linear << ",\n"
-      << "  \"prior_floor_angular\": " << r.prior_floor_angular << ",\n"
+      << "  \"prior_floor_linear\": " << r.prior_floor.linear << ",\n"
+      << "  \"prior_floor_angular\": " << r.prior_floor.angular << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -195,8 +195,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       report.shared_insertions = dpslam->filter().shared_insertions();
       report.shared_proposals = dpslam->filter().shared_proposals();
       report.wide_climbs = dpslam->filter().wide_climbs();
-      report.prior_floor_linear = dpslam->filter().prior_floor().linear;
-      report.prior_floor_angular = dpslam->filter().prior_floor().angular;
+      report.prior_floor = dpslam->filter().prior_floor();
     }
 
     std::vector<Eigen::Vector2d> endpoints;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "sar_slam/core/common/status.h"
+#include "sar_slam/core/dpslam/prior_floor_estimate.h"
 #include "sar_slam/core/eval/loop_check.h"
 
 #include <cstdint>
@@ -48,10 +49,9 @@ struct OfflineMapperReport {
   std::size_t shared_insertions = 0;  ///< particle insertions copies of one particle made once
   std::size_t shared_proposals = 0;   ///< particle proposals and weights copies of one particle made once
   std::size_t wide_climbs = 0;        ///< proposals that climbed the wide field too (matcher.wide_gate)
-  /// The motion prior's floor at the end of the run (m, rad): estimated from the data with
+  /// The motion prior's floor at the end of the run: estimated from the data with
   /// matcher.prior_floor_adaptive (dpslam pipeline).
-  double prior_floor_linear = 0.0;
-  double prior_floor_angular = 0.0;
+  core::PriorFloor prior_floor;
   std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
   std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
 };
