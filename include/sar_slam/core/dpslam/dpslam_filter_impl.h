@@ -4,6 +4,7 @@
 #pragma once
 
 #include "sar_slam/core/dpslam/dpslam_filter.h"
+#include "sar_slam/core/dpslam/floored_log_sum.h"
 #include "sar_slam/core/dpslam/resampling.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
 
@@ -135,14 +136,12 @@ double BasicDpSlamFilter<Grid>::LogFieldScore(MatchCache& cache, const Pose2D& b
                                               const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
   const Pose2D sensor = base * mount;
   const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
-  const double floor = options_.matcher.log_field_floor, floor_field = std::exp(floor);
-  double log_field = 0.0;
+  FlooredLogSum log_field(options_.matcher.log_field_floor);
   for (const Eigen::Vector2d& p : points) {
-    const double f = cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y()));
-    log_field += f > floor_field ? std::log(f) : floor;
+    log_field.Add(cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y())));
   }
   // Each point stands for matcher.beam_stride beams, as each weighted beam for weight_beam_stride.
-  return log_field * options_.matcher.beam_stride / (options_.weight_gain * options_.weight_beam_stride);
+  return log_field.Total() * options_.matcher.beam_stride / (options_.weight_gain * options_.weight_beam_stride);
 }
 
 template <typename Grid>
