@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """How well each trajectory puts the scans of a place seen twice on top of each other; no reference.
 
-    /usr/bin/python3 bench/revisit_consistency.py LOG.log TRAJ.tum [TRAJ.tum ...]
+    /usr/bin/python3 bench/revisit_consistency.py [--apart SECONDS] LOG.log TRAJ.tum [TRAJ.tum ...]
 
 LOG is the CARMEN log whose FLASER scans the trajectories were estimated from. Each trajectory
 places every scan it has a pose for (stamp within 0.05 s) in the world. The log's time is cut into
 12 equal chunks; every endpoint of a chunk is scored by its distance to the nearest endpoint of the
-scans more than 60 s away from the chunk on either side, that is of the visits before and after
+scans more than 60 s (--apart) away from the chunk on either side, that is of the visits before and after
 (on a lattice of 2 cm cells, searched out to 10 cm). It prints the share of endpoints within 2, 4
 and 6 cm of another visit's endpoint and the mean distance of those within 10 cm. The share within
 2 cm is the figure to compare: a trajectory that places a revisited wall where it placed it before
@@ -26,7 +26,7 @@ from reference_consistency import compose, read_scans, read_tum
 CELL = 0.02          # m
 REACH = 5            # cells searched around an endpoint (10 cm)
 CHUNKS = 12
-APART = 60.0         # s between a chunk and the visits it is scored against
+APART = 60.0         # s between a chunk and the visits it is scored against (default of --apart)
 
 
 def world_points(scans, offset, trajectory):
@@ -45,7 +45,7 @@ def world_points(scans, offset, trajectory):
     return np.vstack(points), np.concatenate(stamps)
 
 
-def revisit_distances(points, stamps):
+def revisit_distances(points, stamps, apart):
     """Each endpoint's distance (m) to the nearest endpoint of another visit; inf beyond REACH."""
     cells = np.floor(points / CELL).astype(int)
     cells -= cells.min(0) - REACH
@@ -57,7 +57,7 @@ def revisit_distances(points, stamps):
     distance = np.full(len(points), np.inf)
     for c in range(CHUNKS):
         inside = (stamps >= edges[c]) & (stamps < edges[c + 1])
-        others = (stamps < edges[c] - APART) | (stamps >= edges[c + 1] + APART)
+        others = (stamps < edges[c] - apart) | (stamps >= edges[c + 1] + apart)
         occupied = np.zeros((width, height), bool)
         occupied[cells[others, 0], cells[others, 1]] = True
         query = cells[inside]
@@ -70,17 +70,29 @@ def revisit_distances(points, stamps):
 
 
 def main(argv):
-    if len(argv) < 3:
+    args = argv[1:]
+    apart = APART
+    if len(args) >= 2 and args[0] == '--apart':
+        apart = float(args[1])
+        args = args[2:]
+    if len(args) < 2:
         sys.exit(__doc__)
-    scans, offset = read_scans(argv[1])
+    scans, offset = read_scans(args[0])
     print('%-50s %8s %8s %8s %12s %9s' % ('trajectory', 'in_2cm', 'in_4cm', 'in_6cm', 'mean_m(<10)', 'endpoints'))
-    for path in argv[2:]:
-        d = revisit_distances(*world_points(scans, offset, read_tum(path)))
+    failed = False
+    for path in args[1:]:
+        d = revisit_distances(*world_points(scans, offset, read_tum(path)), apart)
         near = d[np.isfinite(d)]
+        if len(near) == 0:
+            print('%s: no endpoint has another visit within 10 cm; the log may be too short for visits %.0f s '
+                  'apart (--apart)' % (path, apart))
+            failed = True
+            continue
         shares = [float(np.mean(d <= r + 1e-9)) for r in (0.02, 0.04, 0.06)]
         print('%-50s %8.3f %8.3f %8.3f %12.4f %9d' % ((path[-50:],) + tuple(shares) + (near.mean(), len(d))))
         print('RESULT trajectory=%s within_2cm=%.3f within_4cm=%.3f mean_m=%.4f' % (path, shares[0], shares[1],
                                                                                    near.mean()))
+    sys.exit(1 if failed else 0)
 
 
 if __name__ == '__main__':
