@@ -6,7 +6,8 @@
 namespace sar_slam {
 namespace core {
 
-/// The sum of max(log f, floor) over a sequence of values f >= 0, with one log per run of values
+/// The sum of max(log f, floor) over a sequence of values 0 <= f <= 1 (the endpoint field's range,
+/// so that no product can overflow either), with one log per run of values
 /// instead of one per value: the log of the product of max(f, e^floor) over each run. A run is
 /// short enough that its product stays far above the smallest normal double (e^-708), so the sum
 /// equals the per-value one to rounding. The scan matcher's objective is such a sum over a scan's
