@@ -460,7 +460,9 @@ TEST(RvizRender, ShowsTheMapDuringAReplay) {
   EXPECT_TRUE(get_map.response.map.data == plan.cells) << "static_map differs from the saved floor plan";
 
   // Screenshots until the map covers 5 % of the 3-D panel (rviz on a software renderer takes
-  // seconds to come up), or the deadline passes.
+  // seconds to come up) in a shot taken after rosbag play's first /clock, or the deadline passes.
+  // The map is latched and can be on screen before the replay starts: on a fast machine rviz is
+  // up before rosbag play has advertised its topics (-d), so a shot counts only once /clock came.
   const RvizColours colours = ReadColours(std::string(SAR_SLAM_SOURCE_DIR) + "/config/sar_slam.rviz");
   const fs::path shot_path = ScreenshotPath();
   Coverage coverage;
@@ -478,7 +480,7 @@ TEST(RvizRender, ShowsTheMapDuringAReplay) {
         ++shots;
         coverage = Measure(shot, colours);
         clock_at_shot = clock_before;
-        if (coverage.fraction >= 0.05 && coverage.panel.area() > kMinPanelArea) break;
+        if (clock_before && coverage.fraction >= 0.05 && coverage.panel.area() > kMinPanelArea) break;
       }
     }
     ros::WallDuration(1.0).sleep();
