@@ -14,9 +14,17 @@ positions only, does not see the offset. Not a dataset: the output goes to a scr
 into the repository. Needs Debian's python3-rosbag (installed with the ROS packages).
 """
 import math
+import os
 import sys
 
 import rosbag
+
+
+def fail(partial, message):
+    """Exits with the message, removing the half-written output `partial` (None: nothing written)."""
+    if partial is not None and os.path.exists(partial):
+        os.remove(partial)
+    sys.exit("scan_yaw_variant: " + message)
 
 
 def main(argv):
@@ -30,18 +38,21 @@ def main(argv):
     if source == target:
         sys.exit("scan_yaw_variant: OUT.bag must differ from IN.bag")
     scans = 0
+    written = False  # whether OUT.bag was opened, so that a failed run removes it
     try:
-        with rosbag.Bag(source) as bag, rosbag.Bag(target, "w") as out:
-            for topic, message, stamp in bag.read_messages():
-                if topic == "/scan":
-                    message.angle_min += turn
-                    message.angle_max += turn
-                    scans += 1
-                out.write(topic, message, stamp)
+        with rosbag.Bag(source) as bag:
+            with rosbag.Bag(target, "w") as out:
+                written = True
+                for topic, message, stamp in bag.read_messages():
+                    if topic == "/scan":
+                        message.angle_min += turn
+                        message.angle_max += turn
+                        scans += 1
+                    out.write(topic, message, stamp)
     except (OSError, rosbag.ROSBagException) as error:
-        sys.exit("scan_yaw_variant: %s (reading %s, writing %s)" % (error, source, target))
+        fail(target if written else None, "%s (reading %s, writing %s)" % (error, source, target))
     if scans == 0:
-        sys.exit("scan_yaw_variant: %s has no /scan message" % source)
+        fail(target, "%s has no /scan message" % source)
     print("scan_yaw_variant: %d scans turned by %s deg into %s" % (scans, argv[3], target))
 
 
