@@ -79,9 +79,11 @@ dpslam:
     # particle's prediction (false: the endpoint score alone, which slides along corridors).
     motion_prior: true
     log_field_floor: -3.0
-    # Draw the particle from the Gaussian around the top (GMapping's improved proposal); the scan's
-    # curvature counts proposal_sharpness times in its covariance.
-    sample_posterior: true
+    # false: the particle is the top of its climb. true: it is drawn from the Gaussian around the
+    # top, the scan's curvature counted proposal_sharpness times in its covariance. The draw made
+    # every log worse but intel's ATE (seeds 0-19: aces 0.157 against 0.118 m, loop5 closed 5 of
+    # 10 seeds against 10) and the demo's trajectories 0.6-1.1 % short (BENCHMARKS.md, "the draw").
+    sample_posterior: false
     proposal_sharpness: 20.0
     # Start the climb from the prediction instead of a motion sample (GMapping's choice): copies
     # of one particle then climb once, a median 0.94x the CPU. With beam_stride 2 the errors over

@@ -191,14 +191,17 @@ double ErrorAfterAnOdometryJump(double wide_gate, double offset) {
   return error / static_cast<double>(estimate.size() - before - 1);
 }
 
-// 0.25 m each way (0.35 m) is beyond the reach of the climb on the field: the particle keeps the
+// 0.4 m each way (0.57 m) is beyond the reach of the climb on the field: the particle keeps the
 // slip. The wide field reaches it: the wide climb (matcher.wide_gate) brings the particle back
-// onto its map (measured: 0.053 m without the slip, 0.314 m with it and the plain climb, 0.123 m
-// with the wide climb).
+// onto its map (measured: 0.014 m without the slip, 0.421 m with it and the plain climb, 0.101 m
+// with the wide climb). With the top as the particle (the default) the plain climb recovers 0.2 m
+// each way by itself (0.052 m), and 0.35 m each way neither climb does (0.247 m; the gate does not
+// open: half of the top's endpoints are within the field's reach); with a draw around it (sample_posterior) the plain climb
+// kept 0.25 m each way (0.314 m) and the wide one recovered it (0.123 m).
 TEST(DpSlamFilter, WideClimbPullsBackAParticleBesideItsMap) {
   const double no_slip = ErrorAfterAnOdometryJump(0.0, 0.0);
-  const double plain = ErrorAfterAnOdometryJump(0.0, 0.25);
-  const double wide = ErrorAfterAnOdometryJump(0.5, 0.25);
+  const double plain = ErrorAfterAnOdometryJump(0.0, 0.4);
+  const double wide = ErrorAfterAnOdometryJump(0.5, 0.4);
   std::cout << "mean displacement error after the slip: none " << no_slip << " m, plain climb " << plain
             << " m, wide climb " << wide << " m\n";
   EXPECT_GT(plain, no_slip + 0.2);
@@ -223,29 +226,47 @@ TEST(DpSlamFilter, SameSeedSameTrajectory) {
   }
 }
 
+// The three proposals: the top of the climb (the default), or a draw around it with the climb
+// started from a motion sample or from the prediction (copies of one particle then share it).
+struct Proposal {
+  const char* name;
+  bool sample_posterior;
+  bool climb_from_prediction;
+  bool shares() const { return sample_posterior && climb_from_prediction; }
+};
+constexpr Proposal kProposals[] = {{"the top", false, false},
+                                   {"a draw, climbed from a motion sample", true, false},
+                                   {"a draw, climbed from the prediction", true, true}};
+
+void SetProposal(const Proposal& proposal, DpSlamOptions* options) {
+  options->matcher.sample_posterior = proposal.sample_posterior;
+  options->matcher.climb_from_prediction = proposal.climb_from_prediction;
+}
+
 // The particles' steps run on several threads; their number changes nothing, not even the bytes of
-// the state file (the grid's cell lists included), whichever pose the climbs start from.
+// the state file (the grid's cell lists included), whichever proposal the particles take.
 TEST(DpSlamFilter, ThreadCountChangesNothing) {
   DriveOptions drive;
   const std::vector<DriveFrame> frames = DriftingOfficeLoop(2, 90, &drive);
-  for (const bool from_prediction : {false, true}) {
+  for (const Proposal& proposal : kProposals) {
+    SCOPED_TRACE(proposal.name);
     std::string first_state;
     for (const int threads : {1, 2, 3}) {
       DpSlamOptions options;
       options.particles = 8;
       options.resample_fraction = 0.9;
       options.threads = threads;
-      options.matcher.climb_from_prediction = from_prediction;
+      SetProposal(proposal, &options);
       DpSlamFilter filter(options, 4);
       for (std::size_t i = 0; i < frames.size(); i += 3) filter.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
       EXPECT_GT(filter.resamplings(), 2u);
-      EXPECT_EQ(filter.shared_proposals() > 0, from_prediction);
+      EXPECT_EQ(filter.shared_proposals() > 0, proposal.shares());
       std::stringstream state;
       ASSERT_TRUE(filter.SaveState(state).ok());
       if (threads == 1) {
         first_state = state.str();
       } else {
-        EXPECT_EQ(state.str(), first_state) << threads << " threads, from the prediction: " << from_prediction;
+        EXPECT_EQ(state.str(), first_state) << threads << " threads";
       }
     }
   }
@@ -255,13 +276,13 @@ TEST(DpSlamFilter, ThreadCountChangesNothing) {
 // holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
 // random engine). The restored filter is built with another seed on purpose: the seed must come
 // from the file.
-void LoadedStateContinuesExactly(bool from_prediction) {
+void LoadedStateContinuesExactly(const Proposal& proposal) {
   DriveOptions drive;
   const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 120, &drive);
   DpSlamOptions options;
   options.particles = 6;
   options.resample_fraction = 0.9;  // resample often, so the tree branches and merges
-  options.matcher.climb_from_prediction = from_prediction;
+  SetProposal(proposal, &options);
   DpSlamFilter uninterrupted(options, 11), first_half(options, 11);
   std::stringstream state;
   for (std::size_t i = 0; i < frames.size(); i += 3) {
@@ -278,7 +299,7 @@ void LoadedStateContinuesExactly(bool from_prediction) {
   EXPECT_EQ(resumed.scans_processed(), first_half.scans_processed());
   for (std::size_t i = 60; i < frames.size(); i += 3) resumed.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
   EXPECT_GT(uninterrupted.resamplings(), 2u);
-  EXPECT_EQ(uninterrupted.shared_proposals() > 0, from_prediction);
+  EXPECT_EQ(uninterrupted.shared_proposals() > 0, proposal.shares());
   const Trajectory2D a = uninterrupted.BestTrajectory(), b = resumed.BestTrajectory();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -293,9 +314,9 @@ void LoadedStateContinuesExactly(bool from_prediction) {
 }
 
 TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
-  for (const bool from_prediction : {false, true}) {
-    SCOPED_TRACE(from_prediction ? "climb from the prediction" : "climb from a motion sample");
-    LoadedStateContinuesExactly(from_prediction);
+  for (const Proposal& proposal : kProposals) {
+    SCOPED_TRACE(proposal.name);
+    LoadedStateContinuesExactly(proposal);
   }
 }
 

@@ -63,9 +63,10 @@ TEST(DpSlamScaling, BothStoresRunTheSameFilterOverTheSameScans) {
   EXPECT_EQ(copies.resamplings, shared.resamplings);
   EXPECT_EQ(copies.nodes, 5u);   // the copy store keeps the particles only
   EXPECT_LE(shared.nodes, 9u);   // the ancestry tree stays minimal: at most 2P - 1
-  // Five dense maps hold more cells than one shared grid's entries for five lineages that share
-  // their first scan: the copy store counts every particle's copy of it.
-  EXPECT_GT(copies.entries, shared.entries);
+  // A particle's dense map holds at most the entries of its lineage's nodes in the shared grid, so
+  // five of them at most five times the grid's. (Which store counts more depends on how much of
+  // its ancestors' ground a lineage sees again: the shared grid counts such a cell once per node.)
+  EXPECT_LE(copies.entries, 5 * shared.entries);
   for (const ScalingRun* run : {&shared, &copies}) {
     ASSERT_EQ(run->resampled.size(), scans.size());
     EXPECT_EQ(static_cast<std::size_t>(std::count(run->resampled.begin(), run->resampled.end(), true)),

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 
 namespace sar_slam::core {
 namespace {
@@ -139,10 +140,15 @@ TEST(MapCopyGrid, FilterOverEitherStoreGivesTheIdenticalTrajectoryAndMap) {
   drive.seed = 3;
   std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
   frames.resize(std::min<std::size_t>(frames.size(), 150));
-  for (const bool from_prediction : {false, true}) {
-    SCOPED_TRACE(from_prediction ? "climb from the prediction" : "climb from a motion sample");
+  // The top of the climb (the default), or a draw around it climbed from a motion sample or from
+  // the prediction (copies of one particle then share it).
+  const std::pair<bool, bool> proposals[] = {{false, false}, {true, false}, {true, true}};
+  for (const auto& [sample_posterior, from_prediction] : proposals) {
+    SCOPED_TRACE(!sample_posterior ? "the top" : from_prediction ? "a draw, climbed from the prediction"
+                                                                 : "a draw, climbed from a motion sample");
     DpSlamOptions options;
     options.particles = 6;
+    options.matcher.sample_posterior = sample_posterior;
     options.matcher.climb_from_prediction = from_prediction;
     DpSlamFilter shared(options, 11);
     MapCopyDpSlamFilter copies(options, 11);

@@ -64,19 +64,24 @@ struct ScanMatcherOptions {
   bool motion_prior = true;
   double log_field_floor = -3.0;  ///< log field of an endpoint far from every obstacle
   /// Draw each particle from the Gaussian (Laplace) approximation of its posterior around the top
-  /// of the climb (GMapping's improved proposal), not the top itself: along a corridor, where the
-  /// scan says nothing, the particles keep the odometry's spread, and a loop can pick the right one.
-  bool sample_posterior = true;
+  /// of the climb (GMapping's improved proposal) instead of taking the top itself: along a corridor,
+  /// where the scan says nothing, the particles then keep the odometry's spread. Off: the spread
+  /// along the travel is what the weight, which prefers a pose toward where its map was seen from
+  /// (eval/likelihood_bias.h), selects from, and the trajectories came out 0.6-1.1 % short on the
+  /// demo bag. Over seeds 0-19 the top alone gave aces an ATE median of 0.118 m against 0.157 and
+  /// both Radish logs a lower 10 m error (intel 0.059 against 0.062), loop5 closed on all of seeds
+  /// 0-9 against 5; intel's ATE median was 0.059 against 0.057 m (BENCHMARKS.md, "the draw").
+  bool sample_posterior = false;
   /// With sample_posterior: start the climb from the particle's prediction instead of a sample of
   /// the motion model (GMapping's choice). Copies of one particle then climb and weigh once: a
   /// median 0.94x the CPU at 30 particles. Over seeds 0-9 of intel and aces the errors were the
   /// same within their spread with beam_stride 2; with every beam aces's ATE median rises from 0.13
   /// to 0.18 m (BENCHMARKS.md), so off.
   bool climb_from_prediction = false;
-  /// The scan's curvature is multiplied by this in that Gaussian's covariance: 1 draws from the
-  /// tempered posterior the climb maximises; more draws closer to its top across the walls while
-  /// leaving the odometry's spread along them. 20 was the best of 1, 6, 20 and no sampling at all
-  /// on intel and aces seeds 1-3 (BENCHMARKS.md).
+  /// With sample_posterior: the scan's curvature is multiplied by this in that Gaussian's
+  /// covariance: 1 draws from the tempered posterior the climb maximises; more draws closer to its
+  /// top across the walls while leaving the odometry's spread along them. 20 was the best of 1, 6
+  /// and 20 on intel and aces seeds 1-3 (BENCHMARKS.md).
   double proposal_sharpness = 20.0;
   /// The climb's field reaches two cells from an obstacle: a particle that comes back to a place
   /// 0.3 m off gets no pull from the scan there. Where the top of the climb has fewer than this
