@@ -73,9 +73,11 @@ dpslam:
     motion_prior: true
     log_field_floor: -3.0
     # false: the particle is the top of its climb. true: it is drawn from the Gaussian around the
-    # top, the scan's curvature counted proposal_sharpness times in its covariance. The draw made
-    # every log worse but intel's ATE (seeds 0-19: aces 0.157 against 0.118 m, loop5 closed 5 of
-    # 10 seeds against 10) and the demo's trajectories 0.6-1.1 % short (BENCHMARKS.md, "the draw").
+    # top, the scan's curvature counted proposal_sharpness times in its covariance. The draw did
+    # worse on the scored and the real-odometry logs but intel's ATE (seeds 0-19: aces 0.157
+    # against 0.118 m; loop5 closed 24 of 40 seeds against 36) and made the demo's trajectories
+    # 0.6-1.1 % short; it did better on the Radish logs with their heading drift taken out
+    # (BENCHMARKS.md, "the draw").
     sample_posterior: false
     proposal_sharpness: 20.0
     # Start the climb from the prediction instead of a motion sample (GMapping's choice): copies

@@ -69,8 +69,9 @@ struct ScanMatcherOptions {
   /// along the travel is what the weight, which prefers a pose toward where its map was seen from
   /// (eval/likelihood_bias.h), selects from, and the trajectories came out 0.6-1.1 % short on the
   /// demo bag. Over seeds 0-19 the top alone gave aces an ATE median of 0.118 m against 0.157 and
-  /// both Radish logs a lower 10 m error (intel 0.059 against 0.062), loop5 closed on all of seeds
-  /// 0-9 against 5; intel's ATE median was 0.059 against 0.057 m (BENCHMARKS.md, "the draw").
+  /// both Radish logs a lower 10 m error (intel 0.059 against 0.062), loop5 closed on 36 of seeds
+  /// 0-39 against 24; intel's ATE median was 0.059 against 0.057 m, and with the Radish logs'
+  /// heading drift taken out both were worse (BENCHMARKS.md, "the draw").
   bool sample_posterior = false;
   /// With sample_posterior: start the climb from the particle's prediction instead of a sample of
   /// the motion model (GMapping's choice). Copies of one particle then climb and weigh once: a
