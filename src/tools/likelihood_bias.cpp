@@ -150,6 +150,11 @@ int main(int argc, char** argv) {
                 poses_path.c_str());
   }
   std::fflush(stdout);
+  if (scans.size() < 2) {
+    std::cerr << "likelihood_bias: " << scans.size() << " scans of " << bag_options.bag << " have an exact pose in "
+              << poses_path << " (a pose's stamp must be within 1 ms of its scan's); at least two are needed\n";
+    return 1;
+  }
 
   int failures = 0;
   for (core::LikelihoodBiasOptions& run : runs) {

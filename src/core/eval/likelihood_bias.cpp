@@ -50,7 +50,7 @@ Result<LikelihoodBias> MeasureLikelihoodBias(const std::vector<MountedScan>& sca
   if (!observation.ok()) return Status::Error("likelihood bias: " + observation.message());
   const PenetrationModel model(options.observation);
 
-  // Scan k is weighed against the scans [0, MapEnd(k)), without its own evidence when it is one of them.
+  // Scan k is weighed against the scans [0, map_end(k)), without its own evidence when it is one of them.
   const std::size_t n = scans.size();
   const auto map_end = [&](std::size_t k) -> std::size_t {
     switch (options.map) {

@@ -50,7 +50,8 @@ struct LikelihoodBias {
 
 /// Measures the bias over `scans` taken at the exact base poses `poses` (same length, in time order).
 /// @return the result, or an error when the sizes differ, fewer than two scans are given, or the
-///         options are invalid (a step or resolution not above zero, a beam stride below one).
+///         options are invalid (a step, resolution or weight gain not above zero, a beam stride
+///         below one, an invalid observation model).
 Result<LikelihoodBias> MeasureLikelihoodBias(const std::vector<MountedScan>& scans, const std::vector<Pose2D>& poses,
                                              const LikelihoodBiasOptions& options);
 
