@@ -83,8 +83,8 @@ dpslam:
     # top, the scan's curvature counted proposal_sharpness times in its covariance. The draw did
     # worse on the scored and the real-odometry logs but intel's ATE (seeds 0-19: aces 0.157
     # against 0.118 m; loop5 closed 24 of 40 seeds against 36) and made the demo's trajectories
-    # 0.6-1.1 % short; it did better on the Radish logs with their heading drift taken out
-    # (BENCHMARKS.md, "the draw").
+    # 0.6-1.1 % short; it did better on the Radish logs with their heading drift taken out and
+    # on aces and loop5 with the laser turned half a degree (BENCHMARKS.md, "the draw").
     sample_posterior: false
     proposal_sharpness: 20.0
     # Start the climb from the prediction instead of a motion sample (GMapping's choice): copies

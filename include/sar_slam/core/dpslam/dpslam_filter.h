@@ -71,7 +71,8 @@ struct ScanMatcherOptions {
   /// demo bag. Over seeds 0-19 the top alone gave aces an ATE median of 0.118 m against 0.157 and
   /// both Radish logs a lower 10 m error (intel 0.059 against 0.062), loop5 closed on 36 of seeds
   /// 0-39 against 24; intel's ATE median was 0.059 against 0.057 m, and with the Radish logs'
-  /// heading drift taken out both were worse (BENCHMARKS.md, "the draw").
+  /// heading drift taken out both were worse, as were aces and loop5 with the laser turned half a
+  /// degree (BENCHMARKS.md, "the draw").
   bool sample_posterior = false;
   /// With sample_posterior: start the climb from the particle's prediction instead of a sample of
   /// the motion model (GMapping's choice). Copies of one particle then climb and weigh once: a
