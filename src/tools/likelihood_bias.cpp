@@ -158,12 +158,7 @@ int main(int argc, char** argv) {
 
   int failures = 0;
   for (core::LikelihoodBiasOptions& run : runs) {
-    const core::DpSlamOptions& f = filter.value();
-    run.observation = f.observation;
-    run.use = core::ScanUse{f.max_usable_range, f.no_return_clear_distance};
-    run.resolution = f.resolution;
-    run.beam_stride = f.weight_beam_stride;
-    run.weight_gain = f.weight_gain;
+    run.filter = filter.value();
     const core::Result<core::LikelihoodBias> bias = core::MeasureLikelihoodBias(scans, poses, run);
     if (!bias.ok()) {
       std::cerr << "likelihood_bias: " << bias.status().message() << "\n";

@@ -74,10 +74,10 @@ TEST(LikelihoodBias, RefusesInputItCannotMeasure) {
   options.step = 0.0;
   EXPECT_FALSE(MeasureLikelihoodBias(log.scans, log.poses, options).ok());
   options.step = 0.01;
-  options.beam_stride = 0;
+  options.filter.weight_beam_stride = 0;
   EXPECT_FALSE(MeasureLikelihoodBias(log.scans, log.poses, options).ok());
-  options.beam_stride = 4;
-  options.observation.range_sigma = -1.0;
+  options.filter.weight_beam_stride = 4;
+  options.filter.observation.range_sigma = -1.0;
   const Result<LikelihoodBias> bad = MeasureLikelihoodBias(log.scans, log.poses, options);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("range_sigma"), std::string::npos) << bad.status().message();

@@ -94,7 +94,7 @@ HierarchicalDpSlam::HierarchicalDpSlam(const DpSlamOptions& low, const Hierarchi
                                        std::uint64_t seed)
     : low_options_(Validated(low, options)),
       options_(options),
-      use_{low.max_usable_range, low.no_return_clear_distance},
+      use_(low.Use()),
       observation_(low.observation),
       rng_(seed),
       grid_(low.resolution) {}

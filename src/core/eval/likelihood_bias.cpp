@@ -1,6 +1,8 @@
 #include "sar_slam/core/eval/likelihood_bias.h"
 
 #include "sar_slam/core/dpslam/cell_table.h"
+#include "sar_slam/core/dpslam/penetration_model.h"
+#include "sar_slam/core/dpslam/scan_evidence.h"
 
 #include <Eigen/Core>
 
@@ -22,7 +24,7 @@ void AddScan(const PenetrationModel& model, const MountedScan& scan, const Pose2
         table->GetOrCompute(cell.x(), cell.y(), [] { return Eigen::Vector2d::Zero().eval(); }) +=
             Eigen::Vector2d(delta.distance, delta.stops);
       },
-      pose, scan.scan, scan.mount, options.use, options.resolution);
+      pose, scan.scan, scan.mount, options.filter.Use(), options.filter.resolution);
 }
 
 }  // namespace
@@ -43,12 +45,11 @@ Result<LikelihoodBias> MeasureLikelihoodBias(const std::vector<MountedScan>& sca
                          std::to_string(poses.size()) + " poses");
   }
   if (scans.size() < 2) return Status::Error("likelihood bias: needs at least two scans");
-  if (!(options.step > 0.0) || !(options.resolution > 0.0) || options.beam_stride < 1 || !(options.weight_gain > 0.0)) {
-    return Status::Error("likelihood bias: step, resolution and weight_gain must be above 0, beam_stride at least 1");
-  }
-  const Status observation = options.observation.Validate();
-  if (!observation.ok()) return Status::Error("likelihood bias: " + observation.message());
-  const PenetrationModel model(options.observation);
+  if (!(options.step > 0.0)) return Status::Error("likelihood bias: the step must be above 0");
+  const Status valid = options.filter.Validate();
+  if (!valid.ok()) return Status::Error("likelihood bias: " + valid.message());
+  const DpSlamOptions& filter = options.filter;
+  const PenetrationModel model(filter.observation);
 
   // Scan k is weighed against the scans [0, map_end(k)), without its own evidence when it is one of them.
   const std::size_t n = scans.size();
@@ -84,8 +85,9 @@ Result<LikelihoodBias> MeasureLikelihoodBias(const std::vector<MountedScan>& sca
     const double c = std::cos(pose.theta), s = std::sin(pose.theta);
     const auto weight = [&](double forward) {
       return ScanLogLikelihood(model, lookup, Pose2D(pose.x + c * forward, pose.y + s * forward, pose.theta),
-                               scans[k].scan, scans[k].mount, options.use, options.beam_stride, options.resolution) /
-             options.weight_gain;
+                               scans[k].scan, scans[k].mount, filter.Use(), filter.weight_beam_stride,
+                               filter.resolution) /
+             filter.weight_gain;
     };
     const double ahead = weight(options.step), behind = weight(-options.step), here = weight(0.0);
     const double slope = (ahead - behind) / (2.0 * options.step);

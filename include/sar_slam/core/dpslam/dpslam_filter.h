@@ -153,6 +153,8 @@ struct DpSlamOptions {
 
   static const OptionSchema<DpSlamOptions>& Schema();
   Status Validate() const { return Schema().Validate(*this); }
+  /// The ranges a scan is used to (max_usable_range, no_return_clear_distance).
+  ScanUse Use() const { return {max_usable_range, no_return_clear_distance}; }
 };
 
 /// One particle as the outside sees it: its pose in the map frame and its normalised weight.
@@ -303,7 +305,7 @@ class BasicDpSlamFilter {
   // For each particle, the first particle of its copy group (same pose, same map: empty leaves
   // below one node), itself when it has no copy; the first computes the group's proposal and weight.
   std::vector<std::size_t> CopyGroups() const;
-  ScanUse Use() const { return {options_.max_usable_range, options_.no_return_clear_distance}; }
+  ScanUse Use() const { return options_.Use(); }
   int Threads() const;
   Scratch& ThreadScratch() const;
   std::size_t Best() const;

@@ -11,8 +11,7 @@
 #pragma once
 
 #include "sar_slam/core/common/status.h"
-#include "sar_slam/core/dpslam/penetration_model.h"
-#include "sar_slam/core/dpslam/scan_evidence.h"
+#include "sar_slam/core/dpslam/dpslam_filter.h"
 #include "sar_slam/core/eval/loop_check.h"
 #include "sar_slam/core/geometry/pose2d.h"
 
@@ -31,12 +30,9 @@ struct LikelihoodBiasOptions {
   BiasMap map = BiasMap::kPast;
   std::size_t lag = 0;      ///< kLag: scans after the weighed one in its map (0 is kPast)
   double step = 0.01;       ///< m, half the central difference's baseline
-  /// The weight as the filter computes it (DpSlamOptions' fields of the same names).
-  PenetrationModelOptions observation;
-  ScanUse use;
-  double resolution = 0.05;
-  int beam_stride = 4;
-  double weight_gain = 3.0;
+  /// The weight and the map as the filter computes them: its observation model, resolution, usable
+  /// ranges, weight_beam_stride and weight_gain.
+  DpSlamOptions filter;
 };
 
 struct LikelihoodBias {
@@ -49,9 +45,8 @@ struct LikelihoodBias {
 };
 
 /// Measures the bias over `scans` taken at the exact base poses `poses` (same length, in time order).
-/// @return the result, or an error when the sizes differ, fewer than two scans are given, or the
-///         options are invalid (a step, resolution or weight gain not above zero, a beam stride
-///         below one, an invalid observation model).
+/// @return the result, or an error when the sizes differ, fewer than two scans are given, the step
+///         is not above zero or the filter's options are invalid.
 Result<LikelihoodBias> MeasureLikelihoodBias(const std::vector<MountedScan>& scans, const std::vector<Pose2D>& poses,
                                              const LikelihoodBiasOptions& options);
 
