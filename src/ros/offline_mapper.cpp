@@ -136,14 +136,10 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
   const double cpu_start = CpuSeconds();
   OfflineMapperReport report;
 
-  core::ParamMap params;
-  if (!options.config.empty()) {
-    core::Result<core::ParamMap> loaded = core::LoadParamFile(options.config);
-    if (!loaded.ok()) return loaded.status();
-    params = loaded.value();
-  }
+  const core::Result<core::ParamMap> params = core::LoadParamFileIfGiven(options.config);
+  if (!params.ok()) return params.status();
   core::Result<std::shared_ptr<core::MappingPipeline>> created =
-      core::CreatePipeline(options.pipeline, params, options.seed);
+      core::CreatePipeline(options.pipeline, params.value(), options.seed);
   if (!created.ok()) return created.status();
   core::MappingPipeline& pipeline = *created.value();
 

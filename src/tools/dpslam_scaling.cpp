@@ -86,16 +86,12 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  core::ParamMap params;
-  if (!config.empty()) {
-    core::Result<core::ParamMap> loaded = core::LoadParamFile(config);
-    if (!loaded.ok()) {
-      std::cerr << "dpslam_scaling: " << loaded.status().message() << "\n";
-      return 1;
-    }
-    params = loaded.value();
+  const core::Result<core::ParamMap> params = core::LoadParamFileIfGiven(config);
+  if (!params.ok()) {
+    std::cerr << "dpslam_scaling: " << params.status().message() << "\n";
+    return 1;
   }
-  const core::Result<core::DpSlamOptions> options = core::LoadOptions<core::DpSlamOptions>(params, "dpslam");
+  const core::Result<core::DpSlamOptions> options = core::LoadOptions<core::DpSlamOptions>(params.value(), "dpslam");
   if (!options.ok()) {
     std::cerr << "dpslam_scaling: " << options.status().message() << "\n";
     return 1;

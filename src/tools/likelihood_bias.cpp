@@ -89,16 +89,12 @@ int main(int argc, char** argv) {
   }
   if (runs.empty()) runs.emplace_back();
 
-  core::ParamMap params;
-  if (!config.empty()) {
-    core::Result<core::ParamMap> loaded = core::LoadParamFile(config);
-    if (!loaded.ok()) {
-      std::cerr << "likelihood_bias: " << loaded.status().message() << "\n";
-      return 1;
-    }
-    params = loaded.value();
+  const core::Result<core::ParamMap> params = core::LoadParamFileIfGiven(config);
+  if (!params.ok()) {
+    std::cerr << "likelihood_bias: " << params.status().message() << "\n";
+    return 1;
   }
-  const core::Result<core::DpSlamOptions> filter = core::LoadOptions<core::DpSlamOptions>(params, "dpslam");
+  const core::Result<core::DpSlamOptions> filter = core::LoadOptions<core::DpSlamOptions>(params.value(), "dpslam");
   if (!filter.ok()) {
     std::cerr << "likelihood_bias: " << filter.status().message() << "\n";
     return 1;

@@ -605,6 +605,19 @@ TEST(ParamsYaml, MissingFileIsAnError) {
   EXPECT_EQ(params.error(), "cannot read parameter file /nonexistent/sar_slam/params.yaml");
 }
 
+// A tool without --config runs on the defaults; a --config it cannot read is still an error.
+TEST(ParamsYaml, AnOptionalFileGivesTheDefaultsWhenNotGiven) {
+  const Result<ParamMap> none = LoadParamFileIfGiven("");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none.value().empty());
+  const Result<ParamMap> missing = LoadParamFileIfGiven("/nonexistent/sar_slam/params.yaml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error(), "cannot read parameter file /nonexistent/sar_slam/params.yaml");
+  const Result<ParamMap> shipped = LoadParamFileIfGiven(std::string(SAR_SLAM_SOURCE_DIR) + "/config/dpslam.yaml");
+  ASSERT_TRUE(shipped.ok()) << shipped.error();
+  EXPECT_FALSE(shipped.value().empty());
+}
+
 TEST(ParamsSections, KeysOutsideTheSectionsAreRejectedWithASuggestion) {
   const ParamMap params = Params({{"grid/resolution", 0.05}, {"gird/resolution", 0.1}, {"colour", 1.0}});
   EXPECT_EQ(RejectKeysOutside(params, {"grid", "dpslam"}).problems(),

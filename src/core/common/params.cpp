@@ -392,6 +392,11 @@ Result<ParamMap> ParamMapFromYaml(const std::string& text, const std::string& so
   return params;
 }
 
+Result<ParamMap> LoadParamFileIfGiven(const std::string& path) {
+  if (path.empty()) return ParamMap();
+  return LoadParamFile(path);
+}
+
 Result<ParamMap> LoadParamFile(const std::string& path) {
   std::ifstream file(path);
   if (!file) return Status::Error("cannot read parameter file " + path);

@@ -103,6 +103,10 @@ Result<ParamMap> ParamMapFromYaml(const std::string& text, const std::string& so
 /// Reads and parses a YAML file (see ParamMapFromYaml); a missing or unreadable file is an error.
 Result<ParamMap> LoadParamFile(const std::string& path);
 
+/// LoadParamFile, or an empty map (every option at its default) when `path` is empty: a tool's
+/// optional --config.
+Result<ParamMap> LoadParamFileIfGiven(const std::string& path);
+
 // ---- declaring options ---------------------------------------------------------------------
 
 /// The allowed interval of a number (of each element, for a list). Bounds are inclusive or
