@@ -120,14 +120,18 @@ dpslam:
   local_matcher:
     enabled: true
     window_scans: 30
-    resolution: 0.05
-    sigma: 0.05
+    # The field's cell and its Gaussians' sigma (m), and the exhaustive search's grid steps (m,
+    # rad). 0.025 / 0.0625 / 0.025 / 0.005 instead of 0.05 / 0.05 / 0.05 / 0.01: intel's ATE median
+    # 0.058 -> 0.050 m, the demo bag's 0.050 -> 0.030, aces's 0.118 -> 0.161, loop5 still closed on
+    # every seed; 1.3-1.4x the CPU (BENCHMARKS.md, "the local matcher's field").
+    resolution: 0.025
+    sigma: 0.0625
     max_range: 15.0
     beam_stride: 2
     search_linear: 0.2
     search_angular: 0.12
-    linear_step: 0.05
-    angular_step: 0.01
+    linear_step: 0.025
+    angular_step: 0.005
     # The odometry error prior per step the search weighs poses with (m, rad): the scan alone says
     # little about a step's length along a corridor. 0.3 / 0.3 did better on real odometry (loop5,
     # malaga) and on aces without its simulated drift (BENCHMARKS.md).

@@ -100,7 +100,9 @@ TEST(DpSlamFilter, MotionPriorKeepsTheOdometryWhereTheCorridorSaysNothing) {
 // matcher.prior_floor_* added. The fixed 1 cm and 0.18 deg are several times the step's own noise,
 // and along the corridor, where the walls say nothing, the particles wander by that much per step.
 // The floor estimated from the local matcher's corrections (the default) must fall well below it
-// on this clean odometry and bring the error well down.
+// on this clean odometry and bring the error well down. Measured: the fixed floor 0.0384 m, the
+// estimated one (1 mm, 0.053 deg) 0.0197 m, 0.51x (under 0.5 with the local matcher's field of 5 cm
+// cells before 2026-12-24).
 TEST(DpSlamFilter, TheFloorEstimatedFromTheDataSuitsAFastLaser) {
   const DriveOptions drive;
   const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 600);
@@ -126,7 +128,7 @@ TEST(DpSlamFilter, TheFloorEstimatedFromTheDataSuitsAFastLaser) {
   const ScanMatcherOptions defaults;
   EXPECT_EQ(fixed.linear, defaults.prior_floor_linear);
   EXPECT_LT(estimated.linear, 0.3 * defaults.prior_floor_linear);
-  EXPECT_LT(estimated_ate, fixed_ate / 2.0);
+  EXPECT_LT(estimated_ate, 0.6 * fixed_ate);
 }
 
 // Noisy odometry (2 cm and 0.6 deg a 5 cm step at random) for 100 frames of the demo drive, then

@@ -26,14 +26,21 @@ namespace sar_slam::core {
 struct LocalScanMatcherOptions {
   bool enabled = true;
   int window_scans = 30;          ///< scans in the local map
-  double resolution = 0.05;       ///< m, cell of the likelihood field
-  double sigma = 0.05;            ///< m, endpoint noise of the field's Gaussians
+  /// m, cell of the likelihood field. With the finer search below, 2.5 cm cells and sigma 6.25 cm
+  /// instead of 5 cm and 5 cm lowered the filter's ATE median over seeds 0-9 on intel from 0.058
+  /// to 0.050 m and on the demo bag from 0.050 to 0.030 m, and halved much of the damage of
+  /// odometry without the Radish logs' heading drift; aces's median rose from 0.118 to 0.161 m
+  /// (worst seed 0.27 -> 0.24) and loop5 closed on every seed as before, 9 mm further from its
+  /// first pass. A sigma of 7.5 cm did better still on the Radish logs but closed loop5 on half
+  /// its seeds (BENCHMARKS.md, "the local matcher's field").
+  double resolution = 0.025;
+  double sigma = 0.0625;          ///< m, endpoint noise of the field's Gaussians
   double max_range = 15.0;        ///< m, longer beams are not used
   int beam_stride = 2;            ///< every n-th beam of the matched scan
   double search_linear = 0.2;     ///< m, half width of the exhaustive search box in x and y
   double search_angular = 0.12;   ///< rad, half width of the search in heading
-  double linear_step = 0.05;      ///< m, grid step of the exhaustive search
-  double angular_step = 0.01;     ///< rad
+  double linear_step = 0.025;     ///< m, grid step of the exhaustive search
+  double angular_step = 0.005;    ///< rad
   /// Standard deviations of the odometry error prior (per step) the search weighs poses with. The
   /// scan alone is a poorer guide to the step's length than the wheels are (along a corridor it
   /// says little): with 0.15 m / 0.1 rad instead of 0.3 / 0.3 the chain's consecutive error on intel
