@@ -28,11 +28,11 @@ struct LocalScanMatcherOptions {
   int window_scans = 30;          ///< scans in the local map
   /// m, cell of the likelihood field. With the finer search below, 2.5 cm cells and sigma 6.25 cm
   /// instead of 5 cm and 5 cm lowered the filter's ATE median over seeds 0-9 on intel from 0.058
-  /// to 0.050 m and on the demo bag from 0.050 to 0.030 m, and halved much of the damage of
-  /// odometry without the Radish logs' heading drift; aces's median rose from 0.118 to 0.161 m
-  /// (worst seed 0.27 -> 0.24) and loop5 closed on every seed as before, 9 mm further from its
-  /// first pass. A sigma of 7.5 cm did better still on the Radish logs but closed loop5 on half
-  /// its seeds (BENCHMARKS.md, "the local matcher's field").
+  /// to 0.050 m and on the demo bag from 0.050 to 0.030 m, and with the Radish logs' heading drift
+  /// taken out from 0.127 to 0.089 m (intel) and 0.47 to 0.34 m (aces). Aces's median rose from
+  /// 0.118 to 0.161 m (worst seed 0.27 -> 0.24), and loop5 closed on every seed as before, 9 mm
+  /// further from its first pass. A sigma of 7.5 cm did better still on the Radish logs but closed
+  /// loop5 on half its seeds (BENCHMARKS.md, "the local matcher's field").
   double resolution = 0.025;
   double sigma = 0.0625;          ///< m, endpoint noise of the field's Gaussians
   double max_range = 15.0;        ///< m, longer beams are not used
