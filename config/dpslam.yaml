@@ -115,8 +115,8 @@ dpslam:
     window_scans: 30
     # The field's cell and its Gaussians' sigma (m), and the exhaustive search's grid steps (m,
     # rad). 0.025 / 0.0625 / 0.025 / 0.005 instead of 0.05 / 0.05 / 0.05 / 0.01: intel's ATE median
-    # 0.058 -> 0.050 m, the demo bag's 0.050 -> 0.030, aces's 0.118 -> 0.161, loop5 still closed on
-    # every seed; 1.3-1.4x the CPU (BENCHMARKS.md, "the local matcher's field").
+    # 0.058 -> 0.050 m, the demo bag's 0.050 -> 0.030, aces's 0.118 -> 0.161, loop5 closed on 34
+    # of 40 seeds (36 before); 1.3-1.4x the CPU (BENCHMARKS.md, "the local matcher's field").
     resolution: 0.025
     sigma: 0.0625
     max_range: 15.0
