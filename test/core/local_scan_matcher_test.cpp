@@ -12,6 +12,21 @@
 namespace sar_slam::core {
 namespace {
 
+// A drive through the demo office with a SICK LMS200 (181 beams) at 10 Hz: the scans every test
+// here matches.
+struct OfficeDrive {
+  DriveOptions drive;
+  std::vector<DriveFrame> frames;
+};
+
+OfficeDrive SickDriveThroughTheOffice() {
+  const DemoScenario demo = OfficeLoopDemo();
+  OfficeDrive out;
+  out.drive.laser = LaserProfile::SickLms200(181);
+  out.frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, out.drive);
+  return out;
+}
+
 // Errors of 50 seeded pairs of scans of the demo office 1 s apart, the second predicted with an
 // error of up to 0.15 m per axis and 0.08 rad, before and after matching.
 struct CorrectionErrors {
@@ -19,10 +34,9 @@ struct CorrectionErrors {
 };
 
 CorrectionErrors CorrectWrongPredictions(const LocalScanMatcherOptions& options) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  drive.laser = LaserProfile::SickLms200(181);
-  const std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  const OfficeDrive office = SickDriveThroughTheOffice();
+  const DriveOptions& drive = office.drive;
+  const std::vector<DriveFrame>& frames = office.frames;
   std::mt19937 prng(42);
   std::uniform_int_distribution<std::size_t> pick(0, frames.size() - 12);
   std::uniform_real_distribution<double> linear(-0.15, 0.15), angular(-0.08, 0.08);
@@ -84,10 +98,9 @@ TEST(LocalScanMatcher, CorrectsMostOfAWrongPredictionUnderTheDefaultPrior) {
 // The field is built by bands of rows, one per thread, and the search by headings: the thread count
 // changes no bit of any result over a drive through the demo office with a growing window.
 TEST(LocalScanMatcher, ThreadCountChangesNothing) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  drive.laser = LaserProfile::SickLms200(181);
-  const std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  const OfficeDrive office = SickDriveThroughTheOffice();
+  const DriveOptions& drive = office.drive;
+  const std::vector<DriveFrame>& frames = office.frames;
   std::vector<LocalMatchResult> first;
   for (const int threads : {1, 2, 3}) {
     LocalScanMatcher matcher(LocalScanMatcherOptions{}, threads);
@@ -121,10 +134,9 @@ struct PredictionFollowing {
 };
 
 PredictionFollowing FollowingOfThePrediction(const LocalScanMatcherOptions& options) {
-  const DemoScenario demo = OfficeLoopDemo();
-  DriveOptions drive;
-  drive.laser = LaserProfile::SickLms200(181);
-  const std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
+  const OfficeDrive office = SickDriveThroughTheOffice();
+  const DriveOptions& drive = office.drive;
+  const std::vector<DriveFrame>& frames = office.frames;
   std::mt19937 prng(7);
   std::uniform_int_distribution<std::size_t> pick(0, frames.size() - 12);
   const double offsets[] = {-1.0, -0.5, 0.5, 1.0};

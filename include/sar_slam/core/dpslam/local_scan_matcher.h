@@ -31,8 +31,9 @@ struct LocalScanMatcherOptions {
   /// to 0.050 m and on the demo bag from 0.050 to 0.030 m, and with the Radish logs' heading drift
   /// taken out from 0.127 to 0.089 m (intel) and 0.47 to 0.34 m (aces). Aces's median rose from
   /// 0.118 to 0.161 m (worst seed 0.27 -> 0.24), and loop5 closed on 34 of seeds 0-39 (36 before;
-  /// every one of seeds 0-9), its last scans 1 cm further from the first pass (median). A sigma of 7.5 cm did better still on the Radish logs but closed
-  /// loop5 on half its seeds (BENCHMARKS.md, "the local matcher's field").
+  /// every one of seeds 0-9), its last scans 1 cm further from the first pass (median). A sigma of
+  /// 7.5 cm did better still on the Radish logs but closed loop5 on half its seeds (BENCHMARKS.md,
+  /// "the local matcher's field").
   double resolution = 0.025;
   double sigma = 0.0625;          ///< m, endpoint noise of the field's Gaussians
   double max_range = 15.0;        ///< m, longer beams are not used
