@@ -132,6 +132,16 @@ dpslam:
     prior_angular_sigma: 0.1
     min_score: 0.3
     min_points: 20
+  # The odometry's distance scale estimated online from the local matcher's scan tops
+  # (core/dpslam/odometry_scale_estimate.h), off by default (it broke the malaga loop, real raw
+  # odometry); the keys and figures of offline_mapper.yaml's dpslam.odometry_scale section. The
+  # diagnostics report the scale in use ("odometry scale").
+  odometry_scale:
+    enabled: false
+    half_life: 20.0
+    prior_weight: 50.0
+    min_scale: 0.8
+    max_scale: 1.25
 
 # Sub-maps on /dpslam/submap (sar_slam/Submap, for the IEKF level): the best particle's segment is
 # frozen when the odometry has travelled max_distance m, turned max_rotation rad or the segment

@@ -139,6 +139,21 @@ dpslam:
     prior_angular_sigma: 0.1
     min_score: 0.3
     min_points: 20
+  # The odometry's distance scale estimated online from the local matcher's scan tops
+  # (core/dpslam/odometry_scale_estimate.h); with enabled: true the odometry's steps are scaled by
+  # it before the local matcher predicts from them. Off: with the Radish logs' odometry made 5 %
+  # long it took the ATE medians from 0.082 to 0.050 m (intel) and 0.333 to 0.141 m (aces), but it
+  # broke the malaga loop, real raw odometry, on every seed tried (BENCHMARKS.md, "the odometry's
+  # scale estimated online"). Turn it on for wheels or tracks known to be off by percents.
+  # half_life: m of odometry after which a step counts half; prior_weight: the weight of scale 1
+  # (in the units of a step's weight, the scan's information along the step times its length
+  # squared); the estimate is held within [min_scale, max_scale].
+  odometry_scale:
+    enabled: false
+    half_life: 20.0
+    prior_weight: 50.0
+    min_scale: 0.8
+    max_scale: 1.25
 
 # Sub-maps of the dpslam pipeline (core/dpslam/submap.h): the best particle's trajectory is cut
 # into segments, written to submaps.json and submaps/NNN.pgm+yaml. A segment ends when the

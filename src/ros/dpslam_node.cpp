@@ -241,6 +241,7 @@ void DpSlamNode::Process(const core::ScanInput& input) {
     stats_.effective_sample_size = filter_->last_effective_sample_size();
     stats_.resamplings = filter_->resamplings();
     stats_.prior_floor = filter_->prior_floor();
+    stats_.odometry_scale = filter_->odometry_scale();
     // gmapping's convention: map -> odom places the odometry under the best particle's pose.
     map_to_odom_ = best * input.odom_pose.inverse();
   }
@@ -447,6 +448,7 @@ void DpSlamNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("resamplings", s.resamplings);
   status.add("motion prior floor m", s.prior_floor.linear);
   status.add("motion prior floor rad", s.prior_floor.angular);
+  status.add("odometry scale", s.odometry_scale);
 }
 
 }  // namespace sar_slam::ros_bridge

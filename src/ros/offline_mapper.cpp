@@ -105,6 +105,7 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"wide_climbs\": " << r.wide_climbs << ",\n"
       << "  \"prior_floor_linear\": " << r.prior_floor.linear << ",\n"
       << "  \"prior_floor_angular\": " << r.prior_floor.angular << ",\n"
+      << "  \"odometry_scale\": " << r.odometry_scale << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
@@ -192,6 +193,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
       report.shared_proposals = dpslam->filter().shared_proposals();
       report.wide_climbs = dpslam->filter().wide_climbs();
       report.prior_floor = dpslam->filter().prior_floor();
+      report.odometry_scale = dpslam->filter().odometry_scale();
     }
 
     std::vector<Eigen::Vector2d> endpoints;

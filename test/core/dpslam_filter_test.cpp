@@ -278,12 +278,13 @@ TEST(DpSlamFilter, ThreadCountChangesNothing) {
 // holds everything the next step reads (tree, grid, particles, trajectories, local matcher window,
 // random engine). The restored filter is built with another seed on purpose: the seed must come
 // from the file.
-void LoadedStateContinuesExactly(const Proposal& proposal) {
+void LoadedStateContinuesExactly(const Proposal& proposal, bool estimate_odometry_scale = false) {
   DriveOptions drive;
   const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 120, &drive);
   DpSlamOptions options;
   options.particles = 6;
   options.resample_fraction = 0.9;  // resample often, so the tree branches and merges
+  options.odometry_scale.enabled = estimate_odometry_scale;
   SetProposal(proposal, &options);
   DpSlamFilter uninterrupted(options, 11), first_half(options, 11);
   std::stringstream state;
@@ -313,6 +314,12 @@ void LoadedStateContinuesExactly(const Proposal& proposal) {
   EXPECT_EQ(uninterrupted.grid().entry_count(), resumed.grid().entry_count());
   const MapData ma = uninterrupted.BestMap(), mb = resumed.BestMap();
   EXPECT_EQ(ma.cells, mb.cells);
+  EXPECT_EQ(uninterrupted.odometry_scale(), resumed.odometry_scale());
+  if (estimate_odometry_scale) {
+    EXPECT_NE(resumed.odometry_scale(), 1.0);  // the estimate moved, and the file carried it
+  } else {
+    EXPECT_EQ(resumed.odometry_scale(), 1.0);
+  }
 }
 
 TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
@@ -320,6 +327,11 @@ TEST(DpSlamFilter, LoadedStateContinuesExactlyAsTheUninterruptedRun) {
     SCOPED_TRACE(proposal.name);
     LoadedStateContinuesExactly(proposal);
   }
+}
+
+// The odometry scale estimate (odometry_scale.enabled) is part of the state too.
+TEST(DpSlamFilter, LoadedStateContinuesExactlyWithTheOdometryScaleEstimated) {
+  LoadedStateContinuesExactly(kProposals[0], true);
 }
 
 TEST(DpSlamFilter, BadStateFilesAreRefusedAndLeaveTheFilterUnchanged) {

@@ -118,6 +118,9 @@ TEST(LocalScanMatcher, ThreadCountChangesNothing) {
       EXPECT_EQ(r.pose.theta, first[k].pose.theta);
       EXPECT_EQ(r.score, first[k].score);
       EXPECT_EQ(r.accepted, first[k].accepted);
+      EXPECT_EQ(r.scan_top.x, first[k].scan_top.x);
+      EXPECT_EQ(r.scan_top.theta, first[k].scan_top.theta);
+      EXPECT_EQ(r.information, first[k].information);
     }
     EXPECT_GT(accepted, 30u);
   }
@@ -133,7 +136,9 @@ struct PredictionFollowing {
   double x = 0.0, y = 0.0, theta = 0.0;
 };
 
-PredictionFollowing FollowingOfThePrediction(const LocalScanMatcherOptions& options) {
+// `which` picks the pose of the result that is measured (the corrected pose, or the scan's own top).
+PredictionFollowing FollowingOfThePrediction(const LocalScanMatcherOptions& options,
+                                             Pose2D LocalMatchResult::*which = &LocalMatchResult::pose) {
   const OfficeDrive office = SickDriveThroughTheOffice();
   const DriveOptions& drive = office.drive;
   const std::vector<DriveFrame>& frames = office.frames;
@@ -152,7 +157,7 @@ PredictionFollowing FollowingOfThePrediction(const LocalScanMatcherOptions& opti
         const double d = f * scale;
         const Pose2D predicted(b.truth.x + (axis == 0 ? d : 0.0), b.truth.y + (axis == 1 ? d : 0.0),
                                b.truth.theta + (axis == 2 ? d : 0.0));
-        const Pose2D r = matcher.Update(b.scan, drive.laser_mount, predicted).pose;
+        const Pose2D r = matcher.Update(b.scan, drive.laser_mount, predicted).*which;
         const double e = axis == 0 ? r.x - b.truth.x : axis == 1 ? r.y - b.truth.y : NormalizeAngle(r.theta - b.truth.theta);
         sxx[axis] += d * d;
         sxy[axis] += d * e;
@@ -189,6 +194,21 @@ TEST(LocalScanMatcher, KeepsPartOfASmallPredictionErrorUnderTheDefaultPrior) {
   }
 }
 
+// The scan's own top (LocalMatchResult::scan_top, what the odometry scale estimate reads) keeps
+// far less of a prediction error than the corrected pose does: it is the top of the scan's
+// objective alone, climbed from the corrected pose. The climb stops early on a flat objective, so
+// some of the error stays: measured slopes x 0.154, y 0.030, heading 0.055 (the corrected pose:
+// 0.60 / 0.41 / 0.12, above). The scale estimate needs only that no error gives no offset.
+TEST(LocalScanMatcher, TheScanTopKeepsLittleOfThePredictionsError) {
+  const PredictionFollowing f = FollowingOfThePrediction(LocalScanMatcherOptions{}, &LocalMatchResult::scan_top);
+  const PredictionFollowing pose = FollowingOfThePrediction(LocalScanMatcherOptions{});
+  EXPECT_LT(std::abs(f.x), 0.25);
+  EXPECT_LT(std::abs(f.y), 0.1);
+  EXPECT_LT(std::abs(f.theta), 0.1);
+  EXPECT_LT(std::abs(f.x), pose.x / 2.0);
+  EXPECT_LT(std::abs(f.y), pose.y / 2.0);
+}
+
 TEST(LocalScanMatcher, KeepsThePredictionWhenTheScanSeesNothing) {
   LocalScanMatcher matcher(LocalScanMatcherOptions{});
   LaserScan empty;
@@ -199,6 +219,8 @@ TEST(LocalScanMatcher, KeepsThePredictionWhenTheScanSeesNothing) {
   matcher.Update(empty, Pose2D(), Pose2D());
   const LocalMatchResult r = matcher.Update(empty, Pose2D(), Pose2D(1.0, 2.0, 0.3));
   EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.information, Eigen::Matrix3d::Zero());
+  EXPECT_EQ(r.scan_top.x, 1.0);
   EXPECT_EQ(r.pose.x, 1.0);
   EXPECT_EQ(r.pose.y, 2.0);
   EXPECT_EQ(r.pose.theta, 0.3);

@@ -72,6 +72,7 @@ struct DpSlamNodeStats {
   double effective_sample_size = 0.0;
   std::size_t resamplings = 0;
   core::PriorFloor prior_floor;  ///< the motion prior's floor the filter uses now (matcher.prior_floor_*)
+  double odometry_scale = 1.0;   ///< the scale the filter gives the odometry's steps now (odometry_scale)
 
   /// Scans still waiting in the MessageFilter for their transform.
   std::uint64_t waiting_for_tf() const { return received - passed_tf - tf_dropped; }

@@ -52,6 +52,8 @@ struct OfflineMapperReport {
   /// The motion prior's floor at the end of the run: estimated from the data with
   /// matcher.prior_floor_adaptive (dpslam pipeline).
   core::PriorFloor prior_floor;
+  /// The odometry's distance scale estimated at the end of the run (odometry_scale; dpslam pipeline).
+  double odometry_scale = 1.0;
   std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
   std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
 };

@@ -79,7 +79,8 @@ const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
                   "a scan's log-likelihood is divided by this (beams are not independent)")
           .Int("threads", &O::threads, Range::Closed(0, 256), "threads for the particles' proposals; 0 = one per core")
           .Nested("matcher", &O::matcher)
-          .Nested("local_matcher", &O::local_matcher);
+          .Nested("local_matcher", &O::local_matcher)
+          .Nested("odometry_scale", &O::odometry_scale);
   return schema;
 }
 
@@ -88,7 +89,7 @@ const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
 namespace {
 
 // The first bytes of a state file; the version changes whenever the layout does.
-constexpr char kStateTag[] = "sar_slam dpslam state v2";
+constexpr char kStateTag[] = "sar_slam dpslam state v3";
 
 void PutPose(BinaryWriter& out, const Pose2D& p) {
   out.Put(p.x);
@@ -123,6 +124,7 @@ Status BasicDpSlamFilter<Grid>::SaveState(std::ostream& stream) const {
   out.Put(last_ess_);
   local_matcher_.Save(out);
   prior_floor_estimate_.Save(out);
+  odometry_scale_.Save(out);
   grid_.Save(out);
   // The trajectories are lists that share their tails: write every link once, oldest first, each
   // naming its predecessor by index. A particle's walk stops at the first link an earlier particle
@@ -188,6 +190,8 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   if (Status s = local_matcher.Load(in); !s.ok()) return s;
   PriorFloorEstimate prior_floor_estimate(static_cast<std::size_t>(options_.matcher.prior_floor_window));
   if (Status s = prior_floor_estimate.Load(in); !s.ok()) return s;
+  OdometryScaleEstimate odometry_scale(options_.odometry_scale);
+  if (Status s = odometry_scale.Load(in); !s.ok()) return s;
   Result<Grid> grid = Grid::Load(in);
   if (!grid.ok()) return grid.status();
   std::vector<std::shared_ptr<const PoseLink>> links(in.GetCount("trajectory links", std::uint64_t{1} << 32));
@@ -229,6 +233,7 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   last_ess_ = ess;
   local_matcher_ = std::move(local_matcher);
   prior_floor_estimate_ = std::move(prior_floor_estimate);
+  odometry_scale_ = std::move(odometry_scale);
   grid_ = std::move(grid).value();
   particles_ = std::move(loaded);
   return Status::Ok();

@@ -1,5 +1,7 @@
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -31,6 +33,34 @@ const OptionSchema<LocalScanMatcherOptions>& LocalScanMatcherOptions::Schema() {
           .Int("min_points", &O::min_points, Range::Closed(1, 100000), "fewer usable beams keep the prediction");
   return schema;
 }
+
+namespace {
+
+// Hill climbing from `best`: moves of `linear` and `angular` along each axis while one improves the
+// objective, then the steps halved, four times.
+template <typename Objective>
+Pose2D Climb(const Objective& objective, Pose2D best, double linear, double angular) {
+  double value = objective(best);
+  for (int refinement = 0; refinement < 4; ++refinement, linear /= 2.0, angular /= 2.0) {
+    // Every move strictly improves the objective; the bound only caps the work on a flat ridge.
+    for (int moves_made = 0, moved = 1; moved != 0 && moves_made < 50; ++moves_made) {
+      moved = 0;
+      const Pose2D moves[6] = {{linear, 0, 0}, {-linear, 0, 0}, {0, linear, 0}, {0, -linear, 0}, {0, 0, angular}, {0, 0, -angular}};
+      for (const Pose2D& m : moves) {
+        const Pose2D candidate(best.x + m.x, best.y + m.y, best.theta + m.theta);
+        const double v = objective(candidate);
+        if (v > value) {
+          value = v;
+          best = candidate;
+          moved = 1;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 LocalScanMatcher::LocalScanMatcher(const LocalScanMatcherOptions& options, int threads)
     : options_(options), threads_(std::max(threads, 1)) {
@@ -121,6 +151,28 @@ double LocalScanMatcher::Score(const std::vector<Eigen::Vector2d>& points, const
   return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
 }
 
+Eigen::Matrix3d LocalScanMatcher::ScanInformation(const std::vector<Eigen::Vector2d>& points, const Pose2D& pose) const {
+  // Differences over one search step: wide enough to average out the bilinear field's kinks at the
+  // cells' edges, narrow against the field's sigma.
+  const Eigen::Vector3d h(options_.linear_step, options_.linear_step, options_.angular_step);
+  const auto f = [&](const Eigen::Vector3d& d) {
+    const Pose2D moved = pose * Pose2D(d.x(), d.y(), d.z());
+    return std::log(std::max(Score(points, moved, true), 1e-12));
+  };
+  const double centre = f(Eigen::Vector3d::Zero());
+  Eigen::Matrix3d hessian;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d di = h(i) * Eigen::Vector3d::Unit(i);
+    hessian(i, i) = (f(di) + f(-di) - 2.0 * centre) / (h(i) * h(i));
+    for (int j = 0; j < i; ++j) {
+      const Eigen::Vector3d dj = h(j) * Eigen::Vector3d::Unit(j);
+      hessian(i, j) = hessian(j, i) = (f(di + dj) - f(di - dj) - f(-di + dj) + f(-di - dj)) / (4.0 * h(i) * h(j));
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(-hessian);
+  return solver.eigenvectors() * solver.eigenvalues().cwiseMax(0.0).asDiagonal() * solver.eigenvectors().transpose();
+}
+
 LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted) {
   // The scan's hit points in the base frame: every beam for the window, every n-th for matching.
   std::vector<Eigen::Vector2d> all, matched;
@@ -132,7 +184,7 @@ LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& m
     if (i % static_cast<std::size_t>(options_.beam_stride) == 0) matched.push_back(all.back());
   }
 
-  LocalMatchResult result{predicted, 0.0, false};
+  LocalMatchResult result{predicted, 0.0, false, predicted};
   if (options_.enabled && !window_.empty() && static_cast<int>(matched.size()) >= options_.min_points) {
     BuildField(predicted, options_.max_range + options_.search_linear + mount.translation().norm());
     // Exhaustive search weighted by the odometry prior (Olson 2009, section III).
@@ -170,32 +222,19 @@ LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& m
         best = heading_best[slot];
       }
     }
-    // Hill climbing on the interpolated field from the best grid pose, halving the steps.
-    const auto objective = [&](const Pose2D& p) {
-      return Score(matched, p, true) * prior(p.x - predicted.x, p.y - predicted.y, p.theta - predicted.theta);
-    };
-    double value = objective(best);
-    double l = ls / 2.0, a = as / 2.0;
-    for (int refinement = 0; refinement < 4; ++refinement, l /= 2.0, a /= 2.0) {
-      // Every move strictly improves the objective; the bound only caps the work on a flat ridge.
-      for (int moves_made = 0, moved = 1; moved != 0 && moves_made < 50; ++moves_made) {
-        moved = 0;
-        const Pose2D moves[6] = {{l, 0, 0}, {-l, 0, 0}, {0, l, 0}, {0, -l, 0}, {0, 0, a}, {0, 0, -a}};
-        for (const Pose2D& m : moves) {
-          const Pose2D candidate(best.x + m.x, best.y + m.y, best.theta + m.theta);
-          const double v = objective(candidate);
-          if (v > value) {
-            value = v;
-            best = candidate;
-            moved = 1;
-          }
-        }
-      }
-    }
+    // Hill climbing on the interpolated field from the best grid pose.
+    best = Climb(
+        [&](const Pose2D& p) {
+          return Score(matched, p, true) * prior(p.x - predicted.x, p.y - predicted.y, p.theta - predicted.theta);
+        },
+        best, ls / 2.0, as / 2.0);
     result.score = Score(matched, best, true);
     if (result.score >= options_.min_score) {
       result.pose = Pose2D(best.x, best.y, NormalizeAngle(best.theta));
       result.accepted = true;
+      const Pose2D top = Climb([&](const Pose2D& p) { return Score(matched, p, true); }, best, ls / 2.0, as / 2.0);
+      result.scan_top = Pose2D(top.x, top.y, NormalizeAngle(top.theta));
+      result.information = ScanInformation(matched, result.scan_top);
     }
   }
 

@@ -30,6 +30,7 @@
 #include "sar_slam/core/dpslam/ancestry_grid.h"
 #include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
+#include "sar_slam/core/dpslam/odometry_scale_estimate.h"
 #include "sar_slam/core/dpslam/penetration_model.h"
 #include "sar_slam/core/dpslam/prior_floor_estimate.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
@@ -148,6 +149,8 @@ struct DpSlamOptions {
   MotionNoise motion;
   /// The scan-to-recent-scans matching that corrects the odometry increment first.
   LocalScanMatcherOptions local_matcher;
+  /// The odometry's distance scale, estimated from the local matcher's corrections.
+  OdometryScaleOptions odometry_scale;
   PenetrationModelOptions observation;
   ScanMatcherOptions matcher;
 
@@ -210,6 +213,8 @@ class BasicDpSlamFilter {
   /// The floor the next step's motion prior gets (matcher.prior_floor_*; estimated from the data
   /// with matcher.prior_floor_adaptive).
   PriorFloor prior_floor() const;
+  /// The scale the next step's odometry translation gets (1 with odometry_scale.enabled false).
+  double odometry_scale() const { return options_.odometry_scale.enabled ? odometry_scale_.scale() : 1.0; }
 
  private:
   // A persistent list of poses, shared between particles that descend from one another.
@@ -317,6 +322,7 @@ class BasicDpSlamFilter {
   LocalScanMatcher local_matcher_;
   Pose2D local_pose_;  // the local matcher's pose of the last scan, in its own frame
   PriorFloorEstimate prior_floor_estimate_;  // from the local matcher's corrections
+  OdometryScaleEstimate odometry_scale_;      // from them too
   Grid grid_;
   mutable std::vector<Scratch> scratch_;  // one per thread
   std::vector<Particle> particles_;

@@ -38,6 +38,7 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
       rng_(seed),
       local_matcher_(options.local_matcher, Threads()),
       prior_floor_estimate_(static_cast<std::size_t>(options.matcher.prior_floor_window)),
+      odometry_scale_(options.odometry_scale),
       grid_(options.resolution),
       scratch_(static_cast<std::size_t>(Threads())) {}
 
@@ -353,14 +354,20 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
     return;
   }
 
-  // 1. The odometry increment, corrected by matching the scan against the last few scans; the
-  //    correction goes into the estimate of the motion prior's floor.
+  // 1. The odometry increment, its translation scaled by the estimate of the odometry's scale,
+  //    corrected by matching the scan against the last few scans; the correction goes into the
+  //    estimates of the motion prior's floor and of the scale.
   const Pose2D local_previous = local_pose_;
   const Pose2D odometry_step = Between(last_odom_, odom_pose);
-  const Pose2D predicted = local_previous * odometry_step;
+  const double scale = odometry_scale();
+  const Pose2D predicted = local_previous * Pose2D(scale * odometry_step.x, scale * odometry_step.y, odometry_step.theta);
   const LocalMatchResult local = local_matcher_.Update(scan, mount, predicted);
   local_pose_ = local.pose;
-  if (local.accepted) prior_floor_estimate_.Add(Between(predicted, local_pose_), odometry_step);
+  if (local.accepted) {
+    const Pose2D correction = Between(predicted, local_pose_);
+    prior_floor_estimate_.Add(correction, odometry_step);
+    odometry_scale_.Add(odometry_step, scale, Between(predicted, local.scan_top), local.information);
+  }
   const PriorFloor floor = prior_floor();
   // 2. Each particle's sample of that increment; drawn in order so the result is the same for any
   //    thread count. The matcher's prior is the motion model's Gaussian around the increment.

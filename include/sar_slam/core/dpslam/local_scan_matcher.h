@@ -66,6 +66,14 @@ struct LocalMatchResult {
   Pose2D pose;         ///< the corrected pose (== the prediction when not accepted)
   double score = 0.0;  ///< mean field value of the matched beams at `pose`
   bool accepted = false;
+  /// Where the scan alone puts the base: the top of the mean field value without the prior,
+  /// climbed from `pose`. Along a direction the scan does not see (a corridor's length) it stays
+  /// near `pose`, and `information` is near zero there. == `pose` when not accepted.
+  Pose2D scan_top;
+  /// What the scan alone says about the pose (x, y, heading in the base frame at `scan_top`):
+  /// minus the Hessian of the log of the mean field value there, by central differences, its
+  /// negative eigenvalues set to zero. Zero when not accepted.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
 };
 
 class LocalScanMatcher {
@@ -98,6 +106,7 @@ class LocalScanMatcher {
 
   void BuildField(const Pose2D& centre, double reach);
   double Score(const std::vector<Eigen::Vector2d>& points, const Pose2D& pose, bool interpolate) const;
+  Eigen::Matrix3d ScanInformation(const std::vector<Eigen::Vector2d>& points, const Pose2D& pose) const;
 
   LocalScanMatcherOptions options_;
   std::deque<std::vector<Eigen::Vector2d>> window_;  // each scan's hit points in the matcher frame
