@@ -145,9 +145,10 @@ dpslam:
   # long it took the ATE medians from 0.082 to 0.050 m (intel) and 0.333 to 0.141 m (aces), but it
   # broke the malaga loop, real raw odometry, on every seed tried (BENCHMARKS.md, "the odometry's
   # scale estimated online"). Turn it on for wheels or tracks known to be off by percents.
-  # half_life: m of odometry after which a step counts half; prior_weight: the weight of scale 1
-  # (in the units of a step's weight, the scan's information along the step times its length
-  # squared); the estimate is held within [min_scale, max_scale].
+  # half_life: m of odometry after which a step counts half, 0 = never (then malaga closes, but
+  # loop5 misses grossly on 6 of 40 seeds); prior_weight: the weight of scale 1 (in the units of a
+  # step's weight, the scan's information along the step times its length squared); the estimate
+  # is held within [min_scale, max_scale].
   odometry_scale:
     enabled: false
     half_life: 20.0

@@ -35,6 +35,7 @@ OdometryScaleOptions NoPrior() {
   return options;
 }
 
+
 // A view that fixes the pose well across the robot and weakly along it (a corridor with a door).
 TEST(OdometryScaleEstimate, FindsTheScaleWhereTheScanSeesLittleAlongTheSteps) {
   const Eigen::Matrix3d corridor = Eigen::Vector3d(5.0, 300.0, 200.0).asDiagonal();
@@ -87,7 +88,7 @@ TEST(OdometryScaleEstimate, FollowsAChangeOfTheOdometryAndAveragesNoiseOut) {
 TEST(OdometryScaleEstimate, ThePriorHoldsTheScaleUntilTheScansHaveSaidEnough) {
   for (const double along : {5.0, 100.0}) {
     const Eigen::Matrix3d view = Eigen::Vector3d(along, 300.0, 200.0).asDiagonal();
-    OdometryScaleOptions options;
+    const OdometryScaleOptions options;
     OdometryScaleEstimate with_prior(options), without(NoPrior());
     Drive(with_prior, 0.97, 2000, Pose2D(0.05, 0.0, 0.0), view);
     Drive(without, 0.97, 2000, Pose2D(0.05, 0.0, 0.0), view);
@@ -95,6 +96,20 @@ TEST(OdometryScaleEstimate, ThePriorHoldsTheScaleUntilTheScansHaveSaidEnough) {
     EXPECT_NEAR(without.scale(), 0.97, 0.002) << along;
     EXPECT_NEAR(with_prior.scale(), 1.0 - share * 0.03, 0.003) << along;
   }
+}
+
+// With half_life 0 the steps never fade: the weight is the plain sum of the steps' weights, and a
+// change of the odometry late in a run moves the estimate only by its share of the distance.
+TEST(OdometryScaleEstimate, WithoutAHalfLifeEveryStepCountsForTheWholeRun) {
+  const Eigen::Matrix3d view = Eigen::Vector3d(100.0, 100.0, 200.0).asDiagonal();
+  OdometryScaleOptions options = NoPrior();
+  options.half_life = 0.0;
+  OdometryScaleEstimate estimate(options);
+  Drive(estimate, 0.97, 3000, Pose2D(0.05, 0.0, 0.0), view);
+  EXPECT_NEAR(estimate.weight(), 3000 * 0.05 * 0.05 * 100.0, 1e-6);
+  EXPECT_NEAR(estimate.scale(), 0.97, 1e-9);
+  Drive(estimate, 1.03, 1000, Pose2D(0.05, 0.0, 0.0), view);  // a quarter of the distance
+  EXPECT_NEAR(estimate.scale(), 0.985, 0.002);
 }
 
 TEST(OdometryScaleEstimate, IsHeldWithinItsBounds) {
@@ -130,7 +145,7 @@ TEST(OdometryScaleEstimate, SavedAndLoadedGoesOnAlike) {
 
 TEST(OdometryScaleEstimate, RejectsBadOptions) {
   OdometryScaleOptions options;
-  options.half_life = 0.0;
+  options.half_life = -1.0;
   EXPECT_THROW(OdometryScaleEstimate{options}, std::invalid_argument);
   options = OdometryScaleOptions{};
   options.min_scale = 1.1;

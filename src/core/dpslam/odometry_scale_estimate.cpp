@@ -12,7 +12,8 @@ const OptionSchema<OdometryScaleOptions>& OdometryScaleOptions::Schema() {
   static const OptionSchema<O> schema =
       OptionSchema<O>()
           .Bool("enabled", &O::enabled, "scale the odometry's steps by the scale estimated from the local matches")
-          .Double("half_life", &O::half_life, Range::OpenClosed(0.0, 1e6), "odometry travel after which a step counts half, m")
+          .Double("half_life", &O::half_life, Range::Closed(0.0, 1e6),
+                  "odometry travel after which a step counts half, m; 0: steps never fade")
           .Double("prior_weight", &O::prior_weight, Range::AtLeast(0.0), "weight of the prior scale 1")
           .Double("min_scale", &O::min_scale, Range::OpenClosed(0.0, 1.0), "least scale the estimate gives")
           .Double("max_scale", &O::max_scale, Range::Closed(1.0, 10.0), "largest scale the estimate gives");
@@ -40,7 +41,7 @@ void OdometryScaleEstimate::Add(const Pose2D& odometry_step, double used_scale, 
   if (heading > 0.0) position -= scan_information.topRightCorner<2, 1>() * scan_information.bottomLeftCorner<1, 2>() / heading;
   const double w = v.dot(position * v);
   if (!(w > 0.0) || !std::isfinite(w)) return;
-  const double fade = std::pow(0.5, length / options_.half_life);
+  const double fade = options_.half_life > 0.0 ? std::pow(0.5, length / options_.half_life) : 1.0;
   weighted_sum_ = fade * weighted_sum_ + w * used_scale + v.dot(position * e);
   weight_ = fade * weight_ + w;
   ++steps_;

@@ -1,4 +1,4 @@
-// The odometry's distance scale estimated online from the local scan matcher's corrections. Wheels
+// The odometry's distance scale estimated online from the local scan matcher's scan tops. Wheels
 // of the wrong diameter, a worn or soft tyre and a crawler's tracks slipping on rubble all make the
 // odometry's steps too long or too short by a factor that stays put for many metres; the local
 // matcher then corrects every step in the same direction, but only in part, because its prior holds
@@ -16,9 +16,12 @@
 // where e_i is the top's x and y and S_i the scan's information about them with the heading left
 // free (H's Schur complement: the odometry's heading errs for other reasons than its scale). So a
 // step counts as much as its scan sees along the step, and steps along a blank corridor (where
-// e_i is whatever the flat objective left, and S_i is zero along it) count for nothing. Older steps fade with the distance driven (half_life), so the estimate follows a
-// robot that drives from a floor onto rubble, and a prior of weight prior_weight holds it at 1 until
-// the scans have said enough.
+// e_i is whatever the flat objective left, and S_i is zero along it) count for nothing. A prior of
+// weight prior_weight holds the estimate at 1 until the scans have said enough. Older steps fade
+// with the distance driven (half_life), so the estimate follows a robot that drives from a floor
+// onto rubble; but a scale that changes while a loop is driven maps its two passes with different
+// lengths. With half_life 0 every step counts alike for the whole run, so the estimate settles
+// and stays. Neither suits every log (BENCHMARKS.md, "the odometry's scale estimated online").
 #pragma once
 
 #include "sar_slam/core/common/binary_io.h"
@@ -34,13 +37,14 @@ struct OdometryScaleOptions {
   /// Scale the odometry's steps by the estimate before the local matcher predicts from them. Off
   /// by default: with the Radish logs' odometry made 5 % too long it takes the ATE median of seeds
   /// 0-4 from 0.082 to 0.050 m (intel) and from 0.333 to 0.141 m (aces), and on aces as logged
-  /// from 0.161 to 0.128 m (seeds 0-9). But on the logs with real raw odometry it broke the malaga
-  /// loop on every seed tried (0.83 m against 0.08), and two of loop5's seeds 0-39 missed grossly
-  /// (0.21 and 0.24 m; it closed on 35, on 34 without, whose misses all lie under 0.113 m).
-  /// BENCHMARKS.md, "the odometry's scale estimated online". Turn it on for wheels or tracks known
-  /// to be off by percents.
+  /// from 0.161 to 0.128 m (seeds 0-9). But it broke the malaga loop, real raw odometry, on every
+  /// seed tried (0.83 m against 0.08), and two of loop5's seeds 0-39 missed grossly (0.21 and
+  /// 0.24 m; it closed on 35, on 34 without, whose misses all lie under 0.113 m). BENCHMARKS.md,
+  /// "the odometry's scale estimated online". Turn it on for wheels or tracks known to be off by
+  /// percents.
   bool enabled = false;
-  /// m of odometry travel after which a step counts half.
+  /// m of odometry travel after which a step counts half; 0: steps never fade (then malaga closes,
+  /// but loop5 misses grossly on 6 of 40 seeds and the demo bag's ATE median doubles).
   double half_life = 20.0;
   /// Weight of the prior (scale 1), in the units of w_i (a scan's information along its step
   /// times the step's length squared).
