@@ -106,7 +106,7 @@ TEST(LocalScanMatcher, ThreadCountChangesNothing) {
     LocalScanMatcher matcher(LocalScanMatcherOptions{}, threads);
     std::size_t k = 0, accepted = 0;
     for (std::size_t i = 0; i < frames.size() && k < 40; i += 5, ++k) {
-      const LocalMatchResult r = matcher.Update(frames[i].scan, drive.laser_mount, frames[i].odom);
+      const LocalMatchResult r = matcher.Update(frames[i].scan, drive.laser_mount, frames[i].odom, true);
       accepted += r.accepted ? 1 : 0;
       if (threads == 1) {
         first.push_back(r);
@@ -157,7 +157,7 @@ PredictionFollowing FollowingOfThePrediction(const LocalScanMatcherOptions& opti
         const double d = f * scale;
         const Pose2D predicted(b.truth.x + (axis == 0 ? d : 0.0), b.truth.y + (axis == 1 ? d : 0.0),
                                b.truth.theta + (axis == 2 ? d : 0.0));
-        const Pose2D r = matcher.Update(b.scan, drive.laser_mount, predicted).*which;
+        const Pose2D r = matcher.Update(b.scan, drive.laser_mount, predicted, true).*which;
         const double e = axis == 0 ? r.x - b.truth.x : axis == 1 ? r.y - b.truth.y : NormalizeAngle(r.theta - b.truth.theta);
         sxx[axis] += d * d;
         sxy[axis] += d * e;
@@ -217,7 +217,7 @@ TEST(LocalScanMatcher, KeepsThePredictionWhenTheScanSeesNothing) {
   empty.range_max = 30.0f;
   empty.ranges.assign(181, std::numeric_limits<float>::infinity());
   matcher.Update(empty, Pose2D(), Pose2D());
-  const LocalMatchResult r = matcher.Update(empty, Pose2D(), Pose2D(1.0, 2.0, 0.3));
+  const LocalMatchResult r = matcher.Update(empty, Pose2D(), Pose2D(1.0, 2.0, 0.3), true);
   EXPECT_FALSE(r.accepted);
   EXPECT_EQ(r.information, Eigen::Matrix3d::Zero());
   EXPECT_EQ(r.scan_top.x, 1.0);

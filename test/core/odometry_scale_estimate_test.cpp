@@ -174,7 +174,7 @@ TEST(OdometryScaleEstimate, FindsALongOdometryWithTheLocalMatcher) {
     const Pose2D odometry_step(kOdometryScale * truth_step.x, kOdometryScale * truth_step.y, truth_step.theta);
     const double used = estimate.scale();
     const Pose2D predicted = chain * Pose2D(used * odometry_step.x, used * odometry_step.y, odometry_step.theta);
-    const LocalMatchResult r = matcher.Update(frames[i].scan, drive.laser_mount, predicted);
+    const LocalMatchResult r = matcher.Update(frames[i].scan, drive.laser_mount, predicted, true);
     chain = r.pose;
     if (r.accepted) estimate.Add(odometry_step, used, Between(predicted, r.scan_top), r.information);
   }

@@ -173,7 +173,8 @@ Eigen::Matrix3d LocalScanMatcher::ScanInformation(const std::vector<Eigen::Vecto
   return solver.eigenvectors() * solver.eigenvalues().cwiseMax(0.0).asDiagonal() * solver.eigenvectors().transpose();
 }
 
-LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted) {
+LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted,
+                                          bool scan_top) {
   // The scan's hit points in the base frame: every beam for the window, every n-th for matching.
   std::vector<Eigen::Vector2d> all, matched;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -232,9 +233,12 @@ LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& m
     if (result.score >= options_.min_score) {
       result.pose = Pose2D(best.x, best.y, NormalizeAngle(best.theta));
       result.accepted = true;
-      const Pose2D top = Climb([&](const Pose2D& p) { return Score(matched, p, true); }, best, ls / 2.0, as / 2.0);
-      result.scan_top = Pose2D(top.x, top.y, NormalizeAngle(top.theta));
-      result.information = ScanInformation(matched, result.scan_top);
+      result.scan_top = result.pose;
+      if (scan_top) {
+        const Pose2D top = Climb([&](const Pose2D& p) { return Score(matched, p, true); }, best, ls / 2.0, as / 2.0);
+        result.scan_top = Pose2D(top.x, top.y, NormalizeAngle(top.theta));
+        result.information = ScanInformation(matched, result.scan_top);
+      }
     }
   }
 

@@ -361,12 +361,13 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   const Pose2D odometry_step = Between(last_odom_, odom_pose);
   const double scale = odometry_scale();
   const Pose2D predicted = local_previous * Pose2D(scale * odometry_step.x, scale * odometry_step.y, odometry_step.theta);
-  const LocalMatchResult local = local_matcher_.Update(scan, mount, predicted);
+  const bool estimate_scale = options_.odometry_scale.enabled;
+  const LocalMatchResult local = local_matcher_.Update(scan, mount, predicted, estimate_scale);
   local_pose_ = local.pose;
   if (local.accepted) {
     const Pose2D correction = Between(predicted, local_pose_);
     prior_floor_estimate_.Add(correction, odometry_step);
-    odometry_scale_.Add(odometry_step, scale, Between(predicted, local.scan_top), local.information);
+    if (estimate_scale) odometry_scale_.Add(odometry_step, scale, Between(predicted, local.scan_top), local.information);
   }
   const PriorFloor floor = prior_floor();
   // 2. Each particle's sample of that increment; drawn in order so the result is the same for any

@@ -68,11 +68,12 @@ struct LocalMatchResult {
   bool accepted = false;
   /// Where the scan alone puts the base: the top of the mean field value without the prior,
   /// climbed from `pose`. Along a direction the scan does not see (a corridor's length) it stays
-  /// near `pose`, and `information` is near zero there. == `pose` when not accepted.
+  /// near `pose`, and `information` is near zero there. == `pose` when not accepted or not asked
+  /// for (Update's scan_top).
   Pose2D scan_top;
   /// What the scan alone says about the pose (x, y, heading in the base frame at `scan_top`):
   /// minus the Hessian of the log of the mean field value there, by central differences, its
-  /// negative eigenvalues set to zero. Zero when not accepted.
+  /// negative eigenvalues set to zero. Zero when not accepted or not asked for.
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
 };
 
@@ -84,7 +85,9 @@ class LocalScanMatcher {
 
   /// Matches `scan` (taken with the laser at `mount` on the base) around `predicted` (the base pose
   /// in the matcher's own frame), then adds the scan to the window at the returned pose.
-  LocalMatchResult Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted);
+  /// With `scan_top`, an accepted result also carries scan_top and information (a second climb
+  /// and a Hessian: what the odometry scale estimate reads); without, they stay at pose and zero.
+  LocalMatchResult Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted, bool scan_top = false);
 
   void Reset() { window_.clear(); }
   /// The window (the only state) for the filter's state files.
