@@ -4,7 +4,7 @@
 // matcher then corrects every step in the same direction, but only in part, because its prior holds
 // the prediction (LocalScanMatcher's tests measure how much), and in a corridor it corrects little:
 // the view along a corridor says little about the step's length. So a scale error passes into the
-// trajectory (BENCHMARKS.md, "the odometry's scale").
+// trajectory (BENCHMARKS.md, "the odometry's scale estimated online").
 //
 // Each accepted local match says how far the prediction was off, without the prior's pull: the top
 // of the scan's own objective (LocalMatchResult::scan_top) lies at e from the prediction, and the
