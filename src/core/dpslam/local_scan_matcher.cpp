@@ -1,6 +1,5 @@
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
-
-#include <Eigen/Eigenvalues>
+#include "sar_slam/core/dpslam/clipped_information.h"
 
 #include <algorithm>
 #include <cmath>
@@ -159,18 +158,7 @@ Eigen::Matrix3d LocalScanMatcher::ScanInformation(const std::vector<Eigen::Vecto
     const Pose2D moved = pose * Pose2D(d.x(), d.y(), d.z());
     return std::log(std::max(Score(points, moved, true), 1e-12));
   };
-  const double centre = f(Eigen::Vector3d::Zero());
-  Eigen::Matrix3d hessian;
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d di = h(i) * Eigen::Vector3d::Unit(i);
-    hessian(i, i) = (f(di) + f(-di) - 2.0 * centre) / (h(i) * h(i));
-    for (int j = 0; j < i; ++j) {
-      const Eigen::Vector3d dj = h(j) * Eigen::Vector3d::Unit(j);
-      hessian(i, j) = hessian(j, i) = (f(di + dj) - f(di - dj) - f(-di + dj) + f(-di - dj)) / (4.0 * h(i) * h(j));
-    }
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(-hessian);
-  return solver.eigenvectors() * solver.eigenvalues().cwiseMax(0.0).asDiagonal() * solver.eigenvectors().transpose();
+  return ClippedInformation(f, h);
 }
 
 LocalMatchResult LocalScanMatcher::Update(const LaserScan& scan, const Pose2D& mount, const Pose2D& predicted,

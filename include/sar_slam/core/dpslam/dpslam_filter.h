@@ -149,7 +149,7 @@ struct DpSlamOptions {
   MotionNoise motion;
   /// The scan-to-recent-scans matching that corrects the odometry increment first.
   LocalScanMatcherOptions local_matcher;
-  /// The odometry's distance scale, estimated from the local matcher's corrections.
+  /// The odometry's distance scale, estimated from the local matcher's scan tops (off by default).
   OdometryScaleOptions odometry_scale;
   PenetrationModelOptions observation;
   ScanMatcherOptions matcher;

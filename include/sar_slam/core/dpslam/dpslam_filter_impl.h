@@ -4,12 +4,12 @@
 #pragma once
 
 #include "sar_slam/core/dpslam/dpslam_filter.h"
+#include "sar_slam/core/dpslam/clipped_information.h"
 #include "sar_slam/core/dpslam/floored_log_sum.h"
 #include "sar_slam/core/dpslam/resampling.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <omp.h>
 
 #include <algorithm>
@@ -254,21 +254,8 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
       return LogFieldScore(cache, Pose2D(pose.x + d.x(), pose.y + d.y(), NormalizeAngle(pose.theta + d.z())), points,
                            mount);
     };
-    const double f0 = at(Eigen::Vector3d::Zero());
-    Eigen::Matrix3d curvature;
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d ei = Eigen::Vector3d::Unit(i) * h(i);
-      curvature(i, i) = -(at(ei) + at(-ei) - 2.0 * f0) / (h(i) * h(i));
-      for (int j = 0; j < i; ++j) {
-        const Eigen::Vector3d ej = Eigen::Vector3d::Unit(j) * h(j);
-        const double mixed = at(ei + ej) - at(ei - ej) - at(ej - ei) + at(-ei - ej);
-        curvature(i, j) = curvature(j, i) = -mixed / (4.0 * h(i) * h(j));
-      }
-    }
     // A saddle or a ridge of the field adds no information: its negative curvature is clipped.
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(curvature);
-    const Eigen::Matrix3d scan_information =
-        eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+    const Eigen::Matrix3d scan_information = ClippedInformation(at, h);
     *covariance = (o.proposal_sharpness * scan_information + prior.information).inverse();
   }
   return pose;
