@@ -29,6 +29,7 @@
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/dpslam/ancestry_grid.h"
 #include "sar_slam/core/dpslam/cell_table.h"
+#include "sar_slam/core/dpslam/endpoint_field.h"
 #include "sar_slam/core/dpslam/local_scan_matcher.h"
 #include "sar_slam/core/dpslam/odometry_scale_estimate.h"
 #include "sar_slam/core/dpslam/penetration_model.h"
@@ -97,7 +98,7 @@ struct ScanMatcherOptions {
   double wide_gate = 0.5;
   double wide_sigma = 0.12;       ///< m, the wide field's spread
   int wide_reach = 4;             ///< cells each way the wide field looks for an obstacle
-  static constexpr int kMaxWideReach = 8;  ///< the largest wide_reach
+  static constexpr int kMaxWideReach = kMaxEndpointFieldReach;  ///< the largest wide_reach
   double wide_linear_step = 0.05;   ///< m, first step of the wide climb
   double wide_angular_step = 0.02;  ///< rad, first step of the wide climb
   int wide_refinements = 1;         ///< times the wide climb's steps are halved
@@ -243,37 +244,9 @@ class BasicDpSlamFilter {
     Eigen::Matrix3d information;
   };
 
-  // What one particle's scan matching reads of its map this step, cached: the hill climbing
-  // evaluates the same endpoints' neighbourhoods dozens of times, and each lookup in the shared grid
-  // walks the cell's entries. Two levels: a cell's stop ratio (one grid lookup), and the endpoint
-  // field at a cell centre (the best Gaussian of the obstacle cells within `reach` cells each way,
-  // nine ratios for the climb's field). Dense windows over the box around the scan's ends hold
-  // them; cells outside go to a hash table.
-  class MatchCache {
-   public:
-    static constexpr int kMaxReach = ScanMatcherOptions::kMaxWideReach;
-    MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view, CellWindow<float>& ratio_window,
-               CellWindow<float>& field_window, const LatticeCell& min, const LatticeCell& max, int reach,
-               double sigma);
-    /// The endpoint field at `p`: bilinear between the four cell centres around it.
-    double Field(const Eigen::Vector2d& p);
+  // What one particle's scan matching reads of its map this step (endpoint_field.h).
+  using MatchCache = EndpointField<Grid>;
 
-   private:
-    float Ratio(int x, int y);
-    float CentreField(int x, int y);
-
-    const BasicDpSlamFilter& filter_;
-    const typename Grid::View& view_;
-    CellWindow<float>& ratio_window_;
-    CellWindow<float>& field_window_;
-    CellTable<float> ratios_, fields_;  // outside the windows
-    int reach_;
-    // The field of an obstacle whose cell is (dx, dy) away, by dx^2 + dy^2.
-    float neighbour_weight_[2 * kMaxReach * kMaxReach + 1];
-  };
-
-  // The matcher's beam ends in the laser frame: every matcher.beam_stride-th usable hit.
-  std::vector<Eigen::Vector2d> MatchPoints(const LaserScan& scan) const;
   double EndpointScore(MatchCache& cache, const Pose2D& base, const std::vector<Eigen::Vector2d>& points,
                        const Pose2D& mount) const;
   // The endpoints' log field over the gain of as many weighted beams: the scan's part of the
@@ -285,10 +258,6 @@ class BasicDpSlamFilter {
                  const Pose2D& mount) const;
   MotionPrior PriorOf(const Pose2D& previous, const Pose2D& increment, const Eigen::Matrix3d& step_covariance,
                       const PriorFloor& floor) const;
-  // Hill climbing of `objective` from `start` over the six axis moves, the steps halved
-  // `refinements` times when no move improves (bounded by matcher.max_iterations moves).
-  template <typename Objective>
-  Pose2D Climb(const Objective& objective, const Pose2D& start, double linear, double angular, int refinements) const;
   // The climb from `start`; with motion_prior it climbs the posterior (and the wide field where
   // matcher.wide_gate says) and, when `covariance` is
   // given, stores there the Laplace covariance of the posterior at the top (the inverse of its

@@ -43,121 +43,30 @@ BasicDpSlamFilter<Grid>::BasicDpSlamFilter(const DpSlamOptions& options, std::ui
       scratch_(static_cast<std::size_t>(Threads())) {}
 
 template <typename Grid>
-BasicDpSlamFilter<Grid>::MatchCache::MatchCache(const BasicDpSlamFilter& filter, const typename Grid::View& view,
-                                                CellWindow<float>& ratio_window, CellWindow<float>& field_window,
-                                                const LatticeCell& min, const LatticeCell& max, int reach,
-                                                double sigma)
-    : filter_(filter),
-      view_(view),
-      ratio_window_(ratio_window),
-      field_window_(field_window),
-      ratios_(64),
-      fields_(64),
-      reach_(reach) {
-  if (reach < 1 || reach > kMaxReach) throw std::invalid_argument("MatchCache: reach out of range");
-  // The ratios of the fields' neighbours too.
-  ratio_window_.Reset(min.x() - reach, min.y() - reach, max.x() - min.x() + 1 + 2 * reach,
-                      max.y() - min.y() + 1 + 2 * reach);
-  field_window_.Reset(min.x(), min.y(), max.x() - min.x() + 1, max.y() - min.y() + 1);
-  const double res = filter.options_.resolution;
-  for (int d = 0; d <= 2 * reach * reach; ++d) {
-    neighbour_weight_[d] = static_cast<float>(std::exp(-d * res * res / (2.0 * sigma * sigma)));
-  }
-}
-
-template <typename Grid>
-float BasicDpSlamFilter<Grid>::MatchCache::Ratio(int x, int y) {
-  const auto compute = [&] {
-    return static_cast<float>(StopRatio(filter_.grid_.Find(view_, LatticeCell(x, y)), filter_.options_.resolution));
-  };
-  return ratio_window_.Contains(x, y) ? ratio_window_.GetOrCompute(x, y, compute) : ratios_.GetOrCompute(x, y, compute);
-}
-
-template <typename Grid>
-float BasicDpSlamFilter<Grid>::MatchCache::CentreField(int x, int y) {
-  const auto compute = [&] {
-    float best = 0.0f;
-    for (int dy = -reach_; dy <= reach_; ++dy) {
-      for (int dx = -reach_; dx <= reach_; ++dx) {
-        if (Ratio(x + dx, y + dy) >= kObstacleRatio) {
-          best = std::max(best, neighbour_weight_[dx * dx + dy * dy]);
-        }
-      }
-    }
-    return best;
-  };
-  return field_window_.Contains(x, y) ? field_window_.GetOrCompute(x, y, compute) : fields_.GetOrCompute(x, y, compute);
-}
-
-template <typename Grid>
-double BasicDpSlamFilter<Grid>::MatchCache::Field(const Eigen::Vector2d& p) {
-  const double res = filter_.options_.resolution;
-  const double gx = p.x() / res - 0.5, gy = p.y() / res - 0.5;  // cell centres at (i + 0.5) res
-  // floor() without a call (the build targets plain x86-64, which has no rounding instruction).
-  const int tx = static_cast<int>(gx), ty = static_cast<int>(gy);
-  const int x0 = tx - (gx < tx ? 1 : 0), y0 = ty - (gy < ty ? 1 : 0);
-  const double fx = gx - x0, fy = gy - y0;
-  float f[4];
-  if (!field_window_.FindBlock(x0, y0, f)) {
-    f[0] = CentreField(x0, y0);
-    f[1] = CentreField(x0 + 1, y0);
-    f[2] = CentreField(x0, y0 + 1);
-    f[3] = CentreField(x0 + 1, y0 + 1);
-  }
-  return (1 - fy) * ((1 - fx) * f[0] + fx * f[1]) + fy * ((1 - fx) * f[2] + fx * f[3]);
-}
-
-template <typename Grid>
-std::vector<Eigen::Vector2d> BasicDpSlamFilter<Grid>::MatchPoints(const LaserScan& scan) const {
-  const double usable = Use().Usable(scan);
-  std::vector<Eigen::Vector2d> points;
-  for (std::size_t i = 0; i < scan.ranges.size(); i += static_cast<std::size_t>(options_.matcher.beam_stride)) {
-    const float r = scan.ranges[i];
-    if (ClassifyRange(r, scan.range_min, scan.range_max) != BeamKind::kHit || r > usable) continue;
-    const double angle = scan.BeamAngle(i);
-    points.emplace_back(r * std::cos(angle), r * std::sin(angle));
-  }
-  return points;
-}
-
-template <typename Grid>
 double BasicDpSlamFilter<Grid>::EndpointScore(MatchCache& cache, const Pose2D& base,
                                               const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
-  const Pose2D sensor = base * mount;
-  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
   double score = 0.0;
-  for (const Eigen::Vector2d& p : points) {
-    score += cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y()));
-  }
+  ForEachMatchPoint(base, points, mount, [&](const Eigen::Vector2d& end) { score += cache.Field(end); });
   return score;
 }
 
 template <typename Grid>
 double BasicDpSlamFilter<Grid>::LogFieldScore(MatchCache& cache, const Pose2D& base,
                                               const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
-  const Pose2D sensor = base * mount;
-  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
-  FlooredLogSum log_field(options_.matcher.log_field_floor);
-  for (const Eigen::Vector2d& p : points) {
-    log_field.Add(cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y())));
-  }
   // Each point stands for matcher.beam_stride beams, as each weighted beam for weight_beam_stride.
-  return log_field.Total() * options_.matcher.beam_stride / (options_.weight_gain * options_.weight_beam_stride);
+  return LogFieldTotal(cache, base, points, mount, options_.matcher.log_field_floor) * options_.matcher.beam_stride /
+         (options_.weight_gain * options_.weight_beam_stride);
 }
 
 template <typename Grid>
 double BasicDpSlamFilter<Grid>::Support(MatchCache& cache, const Pose2D& base,
                                         const std::vector<Eigen::Vector2d>& points, const Pose2D& mount) const {
   if (points.empty()) return 0.0;
-  const Pose2D sensor = base * mount;
-  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
   const double floor_field = std::exp(options_.matcher.log_field_floor);
   std::size_t reached = 0;
-  for (const Eigen::Vector2d& p : points) {
-    if (cache.Field(Eigen::Vector2d(sensor.x + c * p.x() - s * p.y(), sensor.y + s * p.x() + c * p.y())) > floor_field) {
-      ++reached;
-    }
-  }
+  ForEachMatchPoint(base, points, mount, [&](const Eigen::Vector2d& end) {
+    if (cache.Field(end) > floor_field) ++reached;
+  });
   return static_cast<double>(reached) / static_cast<double>(points.size());
 }
 
@@ -171,43 +80,6 @@ typename BasicDpSlamFilter<Grid>::MotionPrior BasicDpSlamFilter<Grid>::PriorOf(
   const double fl = floor_sigma.linear, fa = floor_sigma.angular;
   const Eigen::Matrix3d floor = Eigen::Vector3d(fl * fl, fl * fl, fa * fa).asDiagonal();
   return {previous * increment, (rotation * step_covariance * rotation.transpose() + floor).inverse()};
-}
-
-template <typename Grid>
-template <typename Objective>
-Pose2D BasicDpSlamFilter<Grid>::Climb(const Objective& objective, const Pose2D& start, double linear, double angular,
-                                      int refinements) const {
-  Pose2D pose = start;
-  double score = objective(pose);
-  int halvings = 0, iterations = 0;
-  int last_move = -1;  // the move just taken: its opposite leads back to a worse pose
-  while (halvings <= refinements && iterations < options_.matcher.max_iterations) {
-    const Pose2D moves[6] = {{linear, 0, 0}, {-linear, 0, 0}, {0, linear, 0}, {0, -linear, 0}, {0, 0, angular}, {0, 0, -angular}};
-    Pose2D best_pose = pose;
-    double best_score = score;
-    int best_move = -1;
-    for (int k = 0; k < 6; ++k) {
-      if (last_move >= 0 && k == (last_move ^ 1)) continue;
-      const Pose2D candidate(pose.x + moves[k].x, pose.y + moves[k].y, NormalizeAngle(pose.theta + moves[k].theta));
-      const double s = objective(candidate);
-      if (s > best_score) {
-        best_score = s;
-        best_pose = candidate;
-        best_move = k;
-      }
-    }
-    ++iterations;
-    last_move = best_move;
-    if (best_score > score) {
-      pose = best_pose;
-      score = best_score;
-    } else {
-      linear /= 2.0;
-      angular /= 2.0;
-      ++halvings;
-    }
-  }
-  return pose;
 }
 
 template <typename Grid>
@@ -228,7 +100,7 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
   const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
   Scratch& scratch = ThreadScratch();
   const ScanMatcherOptions& o = options_.matcher;
-  MatchCache cache(*this, view, scratch.ratios, scratch.fields, min, max, 1, o.endpoint_sigma);
+  MatchCache cache(grid_, view, res, scratch.ratios, scratch.fields, min, max, 1, o.endpoint_sigma);
   const auto log_prior = [&](const Pose2D& p) {
     const Eigen::Vector3d d(p.x - prior.mean.x, p.y - prior.mean.y, NormalizeAngle(p.theta - prior.mean.theta));
     return -0.5 * d.dot(prior.information * d);
@@ -236,15 +108,16 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
   const auto objective = [&](const Pose2D& p) {
     return o.motion_prior ? LogFieldScore(cache, p, points, mount) + log_prior(p) : EndpointScore(cache, p, points, mount);
   };
-  Pose2D pose = Climb(objective, start, o.linear_step, o.angular_step, o.refinements);
+  Pose2D pose = HillClimb(objective, start, o.linear_step, o.angular_step, o.refinements, o.max_iterations);
   if (o.motion_prior && o.wide_gate > 0.0 && Support(cache, pose, points, mount) < o.wide_gate) {
     // Most endpoints are out of the field's reach: climb the wide field, then the field again from
     // its top, and keep whichever top the posterior prefers.
     ++scratch.wide_climbs;
-    MatchCache wide(*this, view, scratch.wide_ratios, scratch.wide_fields, min, max, o.wide_reach, o.wide_sigma);
+    MatchCache wide(grid_, view, res, scratch.wide_ratios, scratch.wide_fields, min, max, o.wide_reach, o.wide_sigma);
     const auto wide_objective = [&](const Pose2D& p) { return LogFieldScore(wide, p, points, mount) + log_prior(p); };
-    const Pose2D wide_top = Climb(wide_objective, pose, o.wide_linear_step, o.wide_angular_step, o.wide_refinements);
-    const Pose2D other = Climb(objective, wide_top, o.linear_step, o.angular_step, o.refinements);
+    const Pose2D wide_top =
+        HillClimb(wide_objective, pose, o.wide_linear_step, o.wide_angular_step, o.wide_refinements, o.max_iterations);
+    const Pose2D other = HillClimb(objective, wide_top, o.linear_step, o.angular_step, o.refinements, o.max_iterations);
     if (objective(other) > objective(pose)) pose = other;
   }
   if (covariance != nullptr && o.motion_prior) {
@@ -383,7 +256,7 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   //    per group of copies.
   const int count = static_cast<int>(particles_.size());
   const int threads = Threads();
-  const std::vector<Eigen::Vector2d> points = MatchPoints(scan);
+  const std::vector<Eigen::Vector2d> points = MatchPoints(scan, Use(), options_.matcher.beam_stride);
   const std::vector<std::size_t> computes = from_prediction ? CopyGroups() : std::vector<std::size_t>();
   std::vector<Pose2D> tops(particles_.size());
   std::vector<Eigen::Matrix3d> covariances(particles_.size());
