@@ -184,7 +184,8 @@ submap:
 # Hierarchical DP-SLAM (Eliazar & Parr, NIPS 2005; core/dpslam/hierarchical_dpslam.h): with
 # enabled: true, --pipeline dpslam runs a fresh low-level DP-SLAM (the dpslam section above, with
 # low_particles particles) over each trajectory segment, and high-level particles that each
-# sample a drift of the segment, weighted against their own maps. Always validated, even when off.
+# sample a drift of the segment, climb it to the top of the segment's posterior in their own maps
+# (match_drift) and are weighted against them. Always validated, even when off.
 hierarchical:
   enabled: false
   # A segment ends after segment_scans scans or segment_distance metres of odometry (0 = scans
@@ -196,13 +197,22 @@ hierarchical:
   high_particles: 20
   # Resample the high level when its effective sample size falls below this fraction.
   resample_fraction: 0.5
-  # Every n-th beam of each segment scan enters the high-level weight.
+  # Every n-th beam of each segment scan enters the high-level weight, whose log is divided by
+  # weight_gain (as the dpslam section's: neighbouring beams are not independent).
   weight_beam_stride: 8
+  weight_gain: 3.0
+  # Climb each particle's drift sample to the top of the segment's posterior in its own map (the
+  # endpoint field of every match_beam_stride-th beam of the segment's scans, plus the drift
+  # prior; the dpslam section's matcher steps, sigma and floor). false: the blind sample, as in
+  # the paper, which left intel's ATE at 0.85-1.55 m with 20 particles (BENCHMARKS.md).
+  match_drift: true
+  match_beam_stride: 2
   # Standard deviation of a segment's end-point drift (x, y each; heading), proportional to the
   # segment's path length L (m) and rotation R (rad): trans_per_metre L + trans_per_rad R (m),
-  # rot_per_metre L + rot_per_rad R (rad). Spread linearly along the segment.
+  # rot_per_metre L + rot_per_rad R (rad). Spread linearly along the segment. Half of what the
+  # blind sample needed: the climb corrects the rest.
   drift:
-    trans_per_metre: 0.02
-    trans_per_rad: 0.01
-    rot_per_metre: 0.005
-    rot_per_rad: 0.01
+    trans_per_metre: 0.01
+    trans_per_rad: 0.005
+    rot_per_metre: 0.0025
+    rot_per_rad: 0.005

@@ -79,8 +79,9 @@ HierarchicalDpSlamOptions SmallHierarchy() {
   return options;
 }
 
-// Measured (seed 42): odometry 0.450 m, hierarchical 0.040 m in 9 segments (the flat filter with 8
-// particles: 0.017 m). The bounds leave a factor 2 over the measured figure.
+// Measured (seed 42): odometry 0.450 m, hierarchical 0.026 m in 9 segments (0.040 m with the blind
+// drift samples and weights of before 2026-12-24; the flat filter with 8 particles: 0.017 m). The
+// bounds leave a factor 2 over the blind figure.
 TEST(HierarchicalDpSlam, CorrectsDriftingOdometryInTheDemoWorld) {
   const DemoDrive demo = DriftingDemoDrive();
   HierarchicalDpSlam filter(DpSlamOptions(), SmallHierarchy(), 42);
@@ -103,6 +104,69 @@ TEST(HierarchicalDpSlam, CorrectsDriftingOdometryInTheDemoWorld) {
   EXPECT_EQ(filter.grid().CheckInvariants(), "");
   std::cout << "ATE odometry " << odometry_ate << " m, hierarchical DP-SLAM " << slam_ate << " m, "
             << filter.segments() << " segments, " << filter.resamplings() << " high-level resamplings\n";
+}
+
+// The ATE of the hierarchy on the drifting demo drive with the given options.
+double DemoAte(const DpSlamOptions& low, const HierarchicalDpSlamOptions& options, std::uint64_t seed) {
+  const DemoDrive demo = DriftingDemoDrive();
+  HierarchicalDpSlam filter(low, options, seed);
+  Trajectory2D truth;
+  for (const DriveFrame& f : demo.frames) {
+    filter.AddScan(f.scan, f.odom, demo.drive.laser_mount);
+    truth.emplace_back(f.stamp, f.truth);
+  }
+  return EvaluateTrajectory(truth, filter.BestTrajectory()).ate_rmse;
+}
+
+// With the low level's matching off, each segment hands up its odometry: 3 % too long and turning
+// 2 deg a metre, about 7 cm and 0.7 deg a segment here. The drift prior is set for that (2 cm and
+// 0.3 deg per metre, twice the defaults, which expect a low level that matches). Blind drift
+// samples of 10 particles rarely land within a cell of the walls; the drift climb moves each
+// sample to the top of the segment's posterior in its map. Measured (seeds 1-3): blind 0.308 /
+// 0.253 / 0.290 m, climbed 0.059 / 0.058 / 0.076 m; the bound is twice the worst.
+TEST(HierarchicalDpSlam, TheDriftClimbCorrectsWhatTheLowLevelLeaves) {
+  DpSlamOptions low;
+  low.matcher.enabled = false;
+  low.local_matcher.enabled = false;
+  HierarchicalDpSlamOptions blind = SmallHierarchy();
+  blind.drift.trans_per_metre = 0.02;
+  blind.drift.trans_per_rad = 0.01;
+  blind.drift.rot_per_metre = 0.005;
+  blind.drift.rot_per_rad = 0.01;
+  HierarchicalDpSlamOptions climbed = blind;
+  blind.match_drift = false;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const double blind_ate = DemoAte(low, blind, seed), climbed_ate = DemoAte(low, climbed, seed);
+    EXPECT_LT(climbed_ate, 0.15) << "seed " << seed;
+    EXPECT_LT(climbed_ate, blind_ate / 3.0) << "seed " << seed << ": blind " << blind_ate << " m";
+    std::cout << "seed " << seed << ": ATE with blind drift samples " << blind_ate << " m, climbed " << climbed_ate
+              << " m\n";
+  }
+}
+
+// The drift climbs run in parallel, the draws made before: the thread count changes nothing.
+TEST(HierarchicalDpSlam, ThreadCountChangesNothing) {
+  const DemoDrive demo = DriftingDemoDrive();
+  DpSlamOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  HierarchicalDpSlamOptions options = SmallHierarchy();
+  options.segment_scans = 6;
+  HierarchicalDpSlam a(one, options, 5), b(two, options, 5);
+  for (std::size_t i = 0; i < 60; ++i) {
+    const DriveFrame& f = demo.frames[i];
+    a.AddScan(f.scan, f.odom, demo.drive.laser_mount);
+    b.AddScan(f.scan, f.odom, demo.drive.laser_mount);
+  }
+  const Trajectory2D ta = a.BestTrajectory(), tb = b.BestTrajectory();
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].pose.x, tb[i].pose.x) << i;
+    EXPECT_EQ(ta[i].pose.y, tb[i].pose.y) << i;
+    EXPECT_EQ(ta[i].pose.theta, tb[i].pose.theta) << i;
+  }
+  EXPECT_EQ(a.BestMap().cells, b.BestMap().cells);
+  EXPECT_GT(a.segments(), 5u);
 }
 
 TEST(HierarchicalDpSlam, SameSeedSameTrajectoryOtherSeedOtherTrajectory) {

@@ -1,9 +1,11 @@
 #include "sar_slam/core/dpslam/hierarchical_dpslam.h"
 
+#include "sar_slam/core/dpslam/endpoint_field.h"
 #include "sar_slam/core/dpslam/resampling.h"
 
 #include <algorithm>
 #include <Eigen/Geometry>
+#include <omp.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -41,6 +43,12 @@ const OptionSchema<HierarchicalDpSlamOptions>& HierarchicalDpSlamOptions::Schema
                   "resample the high level when its effective sample size falls below this fraction")
           .Int("weight_beam_stride", &O::weight_beam_stride, Range::Closed(1, 100),
                "every n-th beam of each segment scan enters the high-level weight")
+          .Double("weight_gain", &O::weight_gain, Range::AtLeast(1.0),
+                  "the segment's log-likelihood is divided by this before it enters the weights")
+          .Bool("match_drift", &O::match_drift,
+                "climb each particle's drift sample to the top of the segment's posterior in its map")
+          .Int("match_beam_stride", &O::match_beam_stride, Range::Closed(1, 100),
+               "every n-th beam of each segment scan enters the drift climb")
           .Nested("drift", &O::drift);
   return schema;
 }
@@ -97,7 +105,12 @@ HierarchicalDpSlam::HierarchicalDpSlam(const DpSlamOptions& low, const Hierarchi
       use_(low.Use()),
       observation_(low.observation),
       rng_(seed),
-      grid_(low.resolution) {}
+      grid_(low.resolution),
+      scratch_(static_cast<std::size_t>(Threads())) {}
+
+int HierarchicalDpSlam::Threads() const {
+  return low_options_.threads > 0 ? low_options_.threads : omp_get_num_procs();
+}
 
 void HierarchicalDpSlam::StartSegment(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount) {
   // Each segment's filter has its own seed, drawn from this filter's engine: deterministic per seed.
@@ -146,20 +159,62 @@ void HierarchicalDpSlam::AddScan(const LaserScan& scan, const Pose2D& odom_pose,
   }
 }
 
-Pose2D HierarchicalDpSlam::SampleDrift(const std::vector<Pose2D>& segment) {
+Eigen::Vector2d HierarchicalDpSlam::DriftSigma(const std::vector<Pose2D>& segment) const {
   double length = 0.0, rotation = 0.0;
   for (std::size_t i = 1; i < segment.size(); ++i) {
     length += (segment[i].translation() - segment[i - 1].translation()).norm();
     rotation += std::abs(AngleDiff(segment[i].theta, segment[i - 1].theta));
   }
   const DriftNoiseOptions& d = options_.drift;
-  const double sigma_trans = d.trans_per_metre * length + d.trans_per_rad * rotation;
-  const double sigma_rot = d.rot_per_metre * length + d.rot_per_rad * rotation;
+  return {d.trans_per_metre * length + d.trans_per_rad * rotation, d.rot_per_metre * length + d.rot_per_rad * rotation};
+}
+
+Pose2D HierarchicalDpSlam::SampleDrift(const Eigen::Vector2d& sigma) {
   std::normal_distribution<double> unit(0.0, 1.0);
-  const double dx = sigma_trans * unit(rng_);
-  const double dy = sigma_trans * unit(rng_);
-  const double dtheta = sigma_rot * unit(rng_);
+  const double dx = sigma.x() * unit(rng_);
+  const double dy = sigma.x() * unit(rng_);
+  const double dtheta = sigma.y() * unit(rng_);
   return {dx, dy, dtheta};
+}
+
+Pose2D HierarchicalDpSlam::MatchDrift(const Particle& particle, const std::vector<Pose2D>& segment,
+                                      const Eigen::Vector2d& sigma,
+                                      const std::vector<std::vector<Eigen::Vector2d>>& points,
+                                      const Pose2D& start) const {
+  // A drift the prior rules out (a segment that did not move, or zero noise options) stays as drawn.
+  if (!(sigma.x() > 0.0) || !(sigma.y() > 0.0)) return start;
+  // The windows cover the segment's scan ends at its undrifted poses, and a metre around them.
+  const double res = low_options_.resolution;
+  Eigen::Vector2d lo = particle.pose.translation(), hi = lo;
+  for (std::size_t i = 1; i < segment.size(); ++i) {
+    ForEachMatchPoint(particle.pose * segment[i], points[i], segment_[i].mount, [&](const Eigen::Vector2d& end) {
+      lo = lo.cwiseMin(end);
+      hi = hi.cwiseMax(end);
+    });
+  }
+  const Eigen::Vector2d margin(1.0, 1.0);
+  const LatticeCell min = ((lo - margin) / res).array().floor().cast<int>();
+  const LatticeCell max = ((hi + margin) / res).array().floor().cast<int>();
+  const ScanMatcherOptions& m = low_options_.matcher;
+  Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num()) % scratch_.size()];
+  const AncestryGrid::View view = grid_.MakeView(particle.node);
+  EndpointField<AncestryGrid> field(grid_, view, res, scratch.ratios, scratch.fields, min, max, 1, m.endpoint_sigma);
+  // Each climbed end stands for match_beam_stride beams, as each weighted beam for
+  // weight_beam_stride: the scan part is on the scale of the segment's weight.
+  const double scale =
+      static_cast<double>(options_.match_beam_stride) / (options_.weight_gain * options_.weight_beam_stride);
+  const double info_trans = 1.0 / (sigma.x() * sigma.x()), info_rot = 1.0 / (sigma.y() * sigma.y());
+  const auto objective = [&](const Pose2D& delta) {
+    const std::vector<Pose2D> drifted = SpreadDrift(segment, delta);
+    double log_field = 0.0;
+    for (std::size_t i = 1; i < drifted.size(); ++i) {
+      log_field += LogFieldTotal(field, particle.pose * drifted[i], points[i], segment_[i].mount, m.log_field_floor);
+    }
+    const double log_prior =
+        -0.5 * (info_trans * (delta.x * delta.x + delta.y * delta.y) + info_rot * delta.theta * delta.theta);
+    return scale * log_field + log_prior;
+  };
+  return HillClimb(objective, start, m.linear_step, m.angular_step, m.refinements, m.max_iterations);
 }
 
 void HierarchicalDpSlam::CloseSegment() {
@@ -167,23 +222,40 @@ void HierarchicalDpSlam::CloseSegment() {
   std::vector<Pose2D> relative;
   for (const StampedPose2D& p : low) relative.push_back(p.pose);
 
-  // Each particle's drift sample of the segment, in the map frame, scored against its own map. The
-  // first pose is the shared scan already in every map: it is neither weighted nor inserted again.
+  // Each particle's drift sample of the segment (drawn in order, so that the result does not depend
+  // on the thread count), climbed in its own map with match_drift, then scored against that map.
+  // The first pose is the shared scan already in every map: it is neither weighted nor inserted.
+  const Eigen::Vector2d sigma = DriftSigma(relative);
+  std::vector<Pose2D> drifts;
+  for (std::size_t k = 0; k < particles_.size(); ++k) drifts.push_back(SampleDrift(sigma));
+  std::vector<std::vector<Eigen::Vector2d>> points;
+  if (options_.match_drift) {
+    for (const SegmentScan& s : segment_) points.push_back(MatchPoints(s.scan, use_, options_.match_beam_stride));
+  }
   std::vector<std::vector<Pose2D>> poses(particles_.size());
-  std::vector<double> log_weights;
-  for (std::size_t k = 0; k < particles_.size(); ++k) {
-    Particle& p = particles_[k];
-    const std::vector<Pose2D> perturbed = SpreadDrift(relative, SampleDrift(relative));
+  std::vector<double> log_likelihoods(particles_.size());
+  const int count = static_cast<int>(particles_.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(Threads())
+  for (int i = 0; i < count; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Particle& p = particles_[k];
+    const Pose2D drift = options_.match_drift ? MatchDrift(p, relative, sigma, points, drifts[k]) : drifts[k];
+    const std::vector<Pose2D> drifted = SpreadDrift(relative, drift);
     const AncestryGrid::View view = grid_.MakeView(p.node);
     const auto lookup = [&](const LatticeCell& c) { return grid_.Find(view, c); };
     double log_likelihood = 0.0;
-    for (std::size_t i = 1; i < perturbed.size(); ++i) {
-      poses[k].push_back(p.pose * perturbed[i]);
-      log_likelihood += ScanLogLikelihood(observation_, lookup, poses[k].back(), segment_[i].scan, segment_[i].mount,
+    for (std::size_t j = 1; j < drifted.size(); ++j) {
+      poses[k].push_back(p.pose * drifted[j]);
+      log_likelihood += ScanLogLikelihood(observation_, lookup, poses[k].back(), segment_[j].scan, segment_[j].mount,
                                           use_, options_.weight_beam_stride, low_options_.resolution);
     }
-    p.log_weight += log_likelihood;
-    p.last_log_likelihood = log_likelihood;
+    log_likelihoods[k] = log_likelihood / options_.weight_gain;
+  }
+  std::vector<double> log_weights;
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    Particle& p = particles_[k];
+    p.log_weight += log_likelihoods[k];
+    p.last_log_likelihood = log_likelihoods[k];
     log_weights.push_back(p.log_weight);
   }
   const std::vector<double> weights = NormalizeLogWeights(log_weights);

@@ -11,8 +11,13 @@
 // segment ends, the low level's best trajectory is handed up and every high-level particle samples a
 // drift of it: a perturbation of the end pose's position and heading with a standard deviation
 // proportional to the segment's length and rotation, spread linearly along the segment's poses
-// (SpreadDrift). Each particle is weighted by the penetration likelihood of the segment's scans (a
-// subset of beams) in its map at its perturbed poses; the particles are resampled (systematic) when
+// (SpreadDrift). With `match_drift` (the default) that sample only starts a climb: the particle's
+// drift is the top of the segment's posterior in its own map (the endpoint field of every segment
+// scan at the drifted poses, plus the drift's Gaussian prior), the improved proposal the flat
+// filter uses per scan (dpslam_filter.h), here per segment. Blind samples, as in the paper, need
+// far more than tens of particles to land within a cell of the walls. Each particle is weighted by
+// the penetration likelihood of the segment's scans (a subset of beams, over `weight_gain`) in its
+// map at its drifted poses; the particles are resampled (systematic) when
 // the effective sample size falls below a fraction of N_high, and each survivor inserts the
 // segment's scans into its map. The paper's point is that the high level corrects the drift the low
 // level leaves while costing only N_high map updates per scan, and that a segment's low-level
@@ -28,12 +33,15 @@
 
 #include "sar_slam/core/common/params.h"
 #include "sar_slam/core/dpslam/ancestry_grid.h"
+#include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/dpslam_filter.h"
 #include "sar_slam/core/dpslam/penetration_model.h"
 #include "sar_slam/core/dpslam/scan_evidence.h"
 #include "sar_slam/core/geometry/stamped_pose2d.h"
 #include "sar_slam/core/grid/map_data.h"
 #include "sar_slam/core/sensors/laser_scan.h"
+
+#include <Eigen/Core>
 
 #include <cstdint>
 #include <memory>
@@ -46,11 +54,15 @@ namespace sar_slam::core {
 /// trajectory's) and total rotation R (rad, Σ|Δθ|): zero-mean Gaussian, independent in x and y (in
 /// the segment start's frame) with σ = trans_per_metre L + trans_per_rad R, and in heading with
 /// σ = rot_per_metre L + rot_per_rad R.
+/// The defaults are half of what blind sampling needed (0.02, 0.01, 0.005, 0.01): a climbed drift
+/// needs the prior only to hold it near the segment where the map says little. Halving again
+/// lowered intel's and aces's ATE medians further but let loop5, with real odometry, miss
+/// (BENCHMARKS.md, "the drift climb").
 struct DriftNoiseOptions {
-  double trans_per_metre = 0.02;
-  double trans_per_rad = 0.01;
-  double rot_per_metre = 0.005;
-  double rot_per_rad = 0.01;
+  double trans_per_metre = 0.01;
+  double trans_per_rad = 0.005;
+  double rot_per_metre = 0.0025;
+  double rot_per_rad = 0.005;
 
   static const OptionSchema<DriftNoiseOptions>& Schema();
 };
@@ -71,6 +83,14 @@ struct HierarchicalDpSlamOptions {
   double resample_fraction = 0.5;
   /// Every n-th beam of every segment scan enters the high-level weight.
   int weight_beam_stride = 8;
+  /// The segment's log-likelihood is divided by this before it enters the weights (the flat
+  /// filter's weight_gain: neighbouring beams are not independent). 1 until the drift climb came.
+  double weight_gain = 3.0;
+  /// Climb each particle's drift sample to the top of the segment's posterior in its map (the flat
+  /// filter's matcher steps, sigma and floor) instead of keeping the blind sample.
+  bool match_drift = true;
+  /// Every n-th beam of each segment scan enters that climb.
+  int match_beam_stride = 2;
   DriftNoiseOptions drift;
 
   static const OptionSchema<HierarchicalDpSlamOptions>& Schema();
@@ -133,9 +153,20 @@ class HierarchicalDpSlam {
     Pose2D mount;
   };
 
+  // Scratch windows of one thread's drift climbs, kept from segment to segment (cell_table.h).
+  struct Scratch {
+    CellWindow<float> ratios, fields;
+  };
+
   void StartSegment(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount);
   void CloseSegment();
-  Pose2D SampleDrift(const std::vector<Pose2D>& segment);
+  // The drift's standard deviations (position, heading) for a segment (DriftNoiseOptions).
+  Eigen::Vector2d DriftSigma(const std::vector<Pose2D>& segment) const;
+  Pose2D SampleDrift(const Eigen::Vector2d& sigma);
+  // The top of the segment's posterior over the drift in the map of `particle`, climbed from `start`.
+  Pose2D MatchDrift(const Particle& particle, const std::vector<Pose2D>& segment, const Eigen::Vector2d& sigma,
+                    const std::vector<std::vector<Eigen::Vector2d>>& points, const Pose2D& start) const;
+  int Threads() const;
   std::size_t Best() const;
   // The current segment's low-level best poses after its first (shared) one, relative to its start.
   std::vector<Pose2D> OpenSegmentPoses() const;
@@ -147,6 +178,7 @@ class HierarchicalDpSlam {
   std::mt19937_64 rng_;
   AncestryGrid grid_;
   std::vector<Particle> particles_;
+  mutable std::vector<Scratch> scratch_;  // one per thread
 
   std::unique_ptr<DpSlamFilter> low_;
   std::vector<SegmentScan> segment_;  // the current segment's scans, the shared first one included
