@@ -204,7 +204,8 @@ hierarchical:
   # Climb each particle's drift sample to the top of the segment's posterior in its own map (the
   # endpoint field of every match_beam_stride-th beam of the segment's scans, plus the drift
   # prior; the dpslam section's matcher steps, sigma and floor). false: the blind sample, as in
-  # the paper, which left intel's ATE at 0.85-1.55 m with 20 particles (BENCHMARKS.md).
+  # the paper; with the defaults of before (weight_gain 1, twice the drift) that left intel's ATE
+  # at 0.85-1.55 m with 20 particles (BENCHMARKS.md, "the drift climb").
   match_drift: true
   match_beam_stride: 2
   # Standard deviation of a segment's end-point drift (x, y each; heading), proportional to the
