@@ -5,6 +5,7 @@
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/core/io/tum.h"
 #include "sar_slam/core/mapping/dpslam_pipeline.h"
+#include "sar_slam/core/mapping/hierarchical_dpslam_pipeline.h"
 #include "sar_slam/core/mapping/pipeline_factory.h"
 #include "sar_slam/core/viz/map_render.h"
 #include "sar_slam/ros/bag_scan_reader.h"
@@ -184,10 +185,15 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     if (!ground_truth.empty()) core::WriteTumFile(out + "ground_truth.tum", ground_truth);
     report.ground_truth_poses = ground_truth.size();
     core::WriteMapPng(out + "map.png", map, trajectory);
+    if (auto* source = dynamic_cast<core::SubmapSource*>(&pipeline)) {
+      source->FinishSubmaps();
+      core::WriteSubmaps(options.out_dir, source->submaps());
+      report.submaps = source->submaps().size();
+    }
+    if (auto* hierarchical = dynamic_cast<core::HierarchicalDpSlamPipeline*>(&pipeline)) {
+      report.resamplings = hierarchical->filter().resamplings();
+    }
     if (auto* dpslam = dynamic_cast<core::DpSlamPipeline*>(&pipeline)) {
-      dpslam->FinishSubmaps();
-      core::WriteSubmaps(options.out_dir, dpslam->submaps());
-      report.submaps = dpslam->submaps().size();
       report.resamplings = dpslam->filter().resamplings();
       report.shared_insertions = dpslam->filter().shared_insertions();
       report.shared_proposals = dpslam->filter().shared_proposals();

@@ -2,6 +2,7 @@
 #include "sar_slam/core/dpslam/submap_io.h"
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/core/mapping/dpslam_pipeline.h"
+#include "sar_slam/core/mapping/hierarchical_dpslam_pipeline.h"
 #include "sar_slam/core/sim/drive.h"
 
 #include "../support/matchers.h"
@@ -231,15 +232,12 @@ TEST(CloudCovariance, SymmetricPositiveSemiDefiniteForARandomCloud) {
 
 // The real filter behind the pipeline: sub-maps cover every scan once (boundaries shared), each
 // within its limits, and each starts where the previous one ended.
-TEST(DpSlamPipelineSubmaps, ChainCoversEveryScanWithinItsLimits) {
+template <typename Pipeline>
+void ExpectChainCoversEveryScanWithinItsLimits(Pipeline& pipeline) {
   const DemoScenario demo = OfficeLoopDemo();
   DriveOptions drive;
   drive.laser = LaserProfile::SickLms200(181);
   std::vector<DriveFrame> frames = DriveWaypoints(demo.world, demo.start, demo.waypoints, 10.0, drive);
-  DpSlamOptions options;
-  options.particles = 4;
-  SubmapOptions limits = Limits(1.5, M_PI / 2, 8);
-  DpSlamPipeline pipeline(options, 5, limits);
   std::size_t scans = 0;
   for (std::size_t i = 0; i < frames.size() && scans < 60; i += 4, ++scans) {
     pipeline.AddScan({frames[i].scan, frames[i].odom, drive.laser_mount});
@@ -262,6 +260,23 @@ TEST(DpSlamPipelineSubmaps, ChainCoversEveryScanWithinItsLimits) {
     }
   }
   EXPECT_EQ(covered, scans);
+}
+
+TEST(DpSlamPipelineSubmaps, ChainCoversEveryScanWithinItsLimits) {
+  DpSlamOptions options;
+  options.particles = 4;
+  DpSlamPipeline pipeline(options, 5, Limits(1.5, M_PI / 2, 8));
+  ExpectChainCoversEveryScanWithinItsLimits(pipeline);
+}
+
+// The hierarchical variant cuts its best high-level particle's trajectory the same way.
+TEST(DpSlamPipelineSubmaps, HierarchicalChainCoversEveryScanWithinItsLimits) {
+  HierarchicalDpSlamOptions hierarchy;
+  hierarchy.segment_scans = 10;
+  hierarchy.low_particles = 4;
+  hierarchy.high_particles = 5;
+  HierarchicalDpSlamPipeline pipeline(DpSlamOptions(), hierarchy, 5, Limits(1.5, M_PI / 2, 8));
+  ExpectChainCoversEveryScanWithinItsLimits(pipeline);
 }
 
 TEST(SubmapIo, WritesAndReadsBackExactly) {

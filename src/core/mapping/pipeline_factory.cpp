@@ -36,7 +36,7 @@ Result<std::shared_ptr<MappingPipeline>> CreatePipeline(const std::string& name,
     // A parameter, not a pipeline name: the hierarchy is a way of running DP-SLAM, and whatever
     // loads the dpslam section (offline_mapper, the dpslam node) switches it the same way.
     return std::shared_ptr<MappingPipeline>(
-        std::make_shared<HierarchicalDpSlamPipeline>(dpslam.value(), hierarchical.value(), seed));
+        std::make_shared<HierarchicalDpSlamPipeline>(dpslam.value(), hierarchical.value(), seed, submap.value()));
   }
   if (name == "dpslam") {
     return std::shared_ptr<MappingPipeline>(std::make_shared<DpSlamPipeline>(dpslam.value(), seed, submap.value()));
