@@ -26,6 +26,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
+#include <ostream>
 #include <sstream>
 
 namespace sar_slam::ros_bridge {
@@ -75,6 +77,20 @@ std::string JsonString(const std::string& s) {
   return out + "\"";
 }
 
+// A figure the pipeline has, streamed with the stream's format, or null when it has none.
+template <typename T>
+struct OrNull {
+  std::optional<T> value;
+};
+template <typename T>
+std::ostream& operator<<(std::ostream& out, const OrNull<T>& o) {
+  return o.value ? out << *o.value : out << "null";
+}
+template <typename T>
+OrNull<T> JsonOrNull(const std::optional<T>& value) {
+  return {value};
+}
+
 void WriteStats(const std::string& path, const OfflineMapperOptions& options, const OfflineMapperReport& r) {
   std::ofstream out(path);
   out << std::setprecision(6) << std::fixed;
@@ -99,14 +115,16 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"tf_rejected\": " << r.tf_rejected << ",\n"
       << "  \"map_agreement\": " << r.map_agreement << ",\n"
       << "  \"map_agreement_endpoints\": " << r.agreement_endpoints << ",\n"
-      << "  \"submaps\": " << r.submaps << ",\n"
-      << "  \"resamplings\": " << r.resamplings << ",\n"
-      << "  \"shared_insertions\": " << r.shared_insertions << ",\n"
-      << "  \"shared_proposals\": " << r.shared_proposals << ",\n"
-      << "  \"wide_climbs\": " << r.wide_climbs << ",\n"
-      << "  \"prior_floor_linear\": " << r.prior_floor.linear << ",\n"
-      << "  \"prior_floor_angular\": " << r.prior_floor.angular << ",\n"
-      << "  \"odometry_scale\": " << r.odometry_scale << ",\n"
+      << "  \"submaps\": " << JsonOrNull(r.submaps) << ",\n"
+      << "  \"resamplings\": " << JsonOrNull(r.resamplings) << ",\n"
+      << "  \"shared_insertions\": " << JsonOrNull(r.shared_insertions) << ",\n"
+      << "  \"shared_proposals\": " << JsonOrNull(r.shared_proposals) << ",\n"
+      << "  \"wide_climbs\": " << JsonOrNull(r.wide_climbs) << ",\n"
+      << "  \"prior_floor_linear\": "
+      << JsonOrNull(r.prior_floor ? std::optional<double>(r.prior_floor->linear) : std::nullopt) << ",\n"
+      << "  \"prior_floor_angular\": "
+      << JsonOrNull(r.prior_floor ? std::optional<double>(r.prior_floor->angular) : std::nullopt) << ",\n"
+      << "  \"odometry_scale\": " << JsonOrNull(r.odometry_scale) << ",\n"
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";

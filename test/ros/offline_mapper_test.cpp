@@ -134,6 +134,10 @@ TEST_F(OfflineMapperTest, DropsAndCountsEveryKindOfBadScan) {
   const std::string json((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"stamp_not_increasing\": 2"), std::string::npos) << json;
   EXPECT_NE(json.find("\"scans_used\": 4"), std::string::npos) << json;
+  // The odometry pipeline has no particles and no sub-maps: null, not a made-up 0 or 1.
+  for (const char* key : {"submaps", "resamplings", "wide_climbs", "prior_floor_linear", "odometry_scale"}) {
+    EXPECT_NE(json.find("\"" + std::string(key) + "\": null"), std::string::npos) << key << " in " << json;
+  }
 }
 
 TEST_F(OfflineMapperTest, UnreadableInputsAreErrorsNotCrashes) {

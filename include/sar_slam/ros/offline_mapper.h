@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,16 +45,19 @@ struct OfflineMapperReport {
   double map_agreement = 0.0;   ///< see core/eval/map_agreement.h
   std::size_t agreement_endpoints = 0;
   double bag_seconds = 0.0;     ///< recorded duration of the scans used
-  std::size_t submaps = 0;      ///< sub-maps written (dpslam pipeline)
-  std::size_t resamplings = 0;  ///< the particle filter's resampling steps (dpslam pipeline)
-  std::size_t shared_insertions = 0;  ///< particle insertions copies of one particle made once
-  std::size_t shared_proposals = 0;   ///< particle proposals and weights copies of one particle made once
-  std::size_t wide_climbs = 0;        ///< proposals that climbed the wide field too (matcher.wide_gate)
+  // What only some pipelines have is empty for the others, and stats.json says null there.
+  std::optional<std::size_t> submaps;      ///< sub-maps written (dpslam pipeline, flat or hierarchical)
+  std::optional<std::size_t> resamplings;  ///< the particle filter's resampling steps (the high level's
+                                           ///< for the hierarchical variant)
+  // The flat DP-SLAM filter's alone:
+  std::optional<std::size_t> shared_insertions;  ///< particle insertions copies of one particle made once
+  std::optional<std::size_t> shared_proposals;   ///< particle proposals and weights copies of one particle made once
+  std::optional<std::size_t> wide_climbs;        ///< proposals that climbed the wide field too (matcher.wide_gate)
   /// The motion prior's floor at the end of the run: estimated from the data with
-  /// matcher.prior_floor_adaptive (dpslam pipeline).
-  core::PriorFloor prior_floor;
-  /// The odometry's distance scale estimated at the end of the run (odometry_scale; dpslam pipeline).
-  double odometry_scale = 1.0;
+  /// matcher.prior_floor_adaptive.
+  std::optional<core::PriorFloor> prior_floor;
+  /// The odometry's distance scale at the end of the run (1 unless odometry_scale.enabled).
+  std::optional<double> odometry_scale;
   std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
   std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
 };
