@@ -185,16 +185,12 @@ Pose2D HierarchicalDpSlam::MatchDrift(const Particle& particle, const std::vecto
   if (!(sigma.x() > 0.0) || !(sigma.y() > 0.0)) return start;
   // The windows cover the segment's scan ends at its undrifted poses, and a metre around them.
   const double res = low_options_.resolution;
-  Eigen::Vector2d lo = particle.pose.translation(), hi = lo;
+  CellBox box(particle.pose.translation());
   for (std::size_t i = 1; i < segment.size(); ++i) {
-    ForEachMatchPoint(particle.pose * segment[i], points[i], segment_[i].mount, [&](const Eigen::Vector2d& end) {
-      lo = lo.cwiseMin(end);
-      hi = hi.cwiseMax(end);
-    });
+    ForEachMatchPoint(particle.pose * segment[i], points[i], segment_[i].mount,
+                      [&](const Eigen::Vector2d& end) { box.Add(end); });
   }
-  const Eigen::Vector2d margin(1.0, 1.0);
-  const LatticeCell min = ((lo - margin) / res).array().floor().cast<int>();
-  const LatticeCell max = ((hi + margin) / res).array().floor().cast<int>();
+  const LatticeCell min = box.Min(1.0, res), max = box.Max(1.0, res);
   const ScanMatcherOptions& m = low_options_.matcher;
   Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num()) % scratch_.size()];
   const AncestryGrid::View view = grid_.MakeView(particle.node);

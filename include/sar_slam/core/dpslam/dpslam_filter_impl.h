@@ -89,15 +89,9 @@ Pose2D BasicDpSlamFilter<Grid>::Match(const typename Grid::View& view, const Pos
   // The windows cover the scan's ends at the start pose, and a metre around them for the climb.
   const Pose2D sensor = start * mount;
   const double res = options_.resolution;
-  Eigen::Vector2d lo = sensor.translation(), hi = lo;
-  for (const Eigen::Vector2d& p : points) {
-    const Eigen::Vector2d w = sensor * p;
-    lo = lo.cwiseMin(w);
-    hi = hi.cwiseMax(w);
-  }
-  const Eigen::Vector2d margin(1.0, 1.0);
-  const LatticeCell min = ((lo - margin) / res).array().floor().template cast<int>();
-  const LatticeCell max = ((hi + margin) / res).array().floor().template cast<int>();
+  CellBox box(sensor.translation());
+  for (const Eigen::Vector2d& p : points) box.Add(sensor * p);
+  const LatticeCell min = box.Min(1.0, res), max = box.Max(1.0, res);
   Scratch& scratch = ThreadScratch();
   const ScanMatcherOptions& o = options_.matcher;
   MatchCache cache(grid_, view, res, scratch.ratios, scratch.fields, min, max, 1, o.endpoint_sigma);

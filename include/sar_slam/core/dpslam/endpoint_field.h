@@ -106,6 +106,27 @@ class EndpointField {
   float neighbour_weight_[2 * kMaxReach * kMaxReach + 1];
 };
 
+/// The box of cells an EndpointField's windows cover: the points added (world, m), and a margin
+/// around them for the climb to move in.
+class CellBox {
+ public:
+  explicit CellBox(const Eigen::Vector2d& first) : lo_(first), hi_(first) {}
+  void Add(const Eigen::Vector2d& p) {
+    lo_ = lo_.cwiseMin(p);
+    hi_ = hi_.cwiseMax(p);
+  }
+  /// The corner cells with `margin` m on every side.
+  LatticeCell Min(double margin, double resolution) const {
+    return ((lo_ - Eigen::Vector2d(margin, margin)) / resolution).array().floor().cast<int>();
+  }
+  LatticeCell Max(double margin, double resolution) const {
+    return ((hi_ + Eigen::Vector2d(margin, margin)) / resolution).array().floor().cast<int>();
+  }
+
+ private:
+  Eigen::Vector2d lo_, hi_;
+};
+
 /// The beam ends a scan is matched by, in the laser frame: every `stride`-th usable hit.
 inline std::vector<Eigen::Vector2d> MatchPoints(const LaserScan& scan, const ScanUse& use, int stride) {
   const double usable = use.Usable(scan);
