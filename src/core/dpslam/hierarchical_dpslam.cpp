@@ -53,31 +53,43 @@ const OptionSchema<HierarchicalDpSlamOptions>& HierarchicalDpSlamOptions::Schema
   return schema;
 }
 
-std::vector<Pose2D> SpreadDrift(const std::vector<Pose2D>& segment, const Pose2D& delta) {
+std::vector<double> DriftFractions(const std::vector<Pose2D>& segment) {
   const std::size_t n = segment.size();
   std::vector<double> along(n, 0.0), turned(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) {
     along[i] = along[i - 1] + (segment[i].translation() - segment[i - 1].translation()).norm();
     turned[i] = turned[i - 1] + std::abs(AngleDiff(segment[i].theta, segment[i - 1].theta));
   }
-  std::vector<Pose2D> out;
-  out.reserve(n);
-  const Eigen::Vector2d origin = n > 0 ? segment[0].translation() : Eigen::Vector2d::Zero();
+  std::vector<double> f(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    double f = 0.0;
     if (along[n - 1] > 0.0) {
-      f = along[i] / along[n - 1];
+      f[i] = along[i] / along[n - 1];
     } else if (turned[n - 1] > 0.0) {
-      f = turned[i] / turned[n - 1];
+      f[i] = turned[i] / turned[n - 1];
     } else if (n > 1) {
-      f = static_cast<double>(i) / static_cast<double>(n - 1);
+      f[i] = static_cast<double>(i) / static_cast<double>(n - 1);
     }
+  }
+  return f;
+}
+
+std::vector<Pose2D> SpreadDrift(const std::vector<Pose2D>& segment, const std::vector<double>& fractions,
+                                const Pose2D& delta) {
+  std::vector<Pose2D> out;
+  out.reserve(segment.size());
+  const Eigen::Vector2d origin = segment.empty() ? Eigen::Vector2d::Zero() : segment[0].translation();
+  for (std::size_t i = 0; i < segment.size(); ++i) {
+    const double f = fractions[i];
     // A heading error accumulated up to pose i swings the path up to it about the segment's start.
     const Eigen::Vector2d p = origin + Eigen::Rotation2Dd(f * delta.theta) * (segment[i].translation() - origin) +
                               f * delta.translation();
     out.emplace_back(p.x(), p.y(), NormalizeAngle(segment[i].theta + f * delta.theta));
   }
   return out;
+}
+
+std::vector<Pose2D> SpreadDrift(const std::vector<Pose2D>& segment, const Pose2D& delta) {
+  return SpreadDrift(segment, DriftFractions(segment), delta);
 }
 
 namespace {
@@ -178,7 +190,7 @@ Pose2D HierarchicalDpSlam::SampleDrift(const Eigen::Vector2d& sigma) {
 }
 
 Pose2D HierarchicalDpSlam::MatchDrift(const Particle& particle, const std::vector<Pose2D>& segment,
-                                      const Eigen::Vector2d& sigma,
+                                      const std::vector<double>& fractions, const Eigen::Vector2d& sigma,
                                       const std::vector<std::vector<Eigen::Vector2d>>& points,
                                       const Pose2D& start) const {
   // A drift the prior rules out (a segment that did not move, or zero noise options) stays as drawn.
@@ -201,7 +213,7 @@ Pose2D HierarchicalDpSlam::MatchDrift(const Particle& particle, const std::vecto
       static_cast<double>(options_.match_beam_stride) / (options_.weight_gain * options_.weight_beam_stride);
   const double info_trans = 1.0 / (sigma.x() * sigma.x()), info_rot = 1.0 / (sigma.y() * sigma.y());
   const auto objective = [&](const Pose2D& delta) {
-    const std::vector<Pose2D> drifted = SpreadDrift(segment, delta);
+    const std::vector<Pose2D> drifted = SpreadDrift(segment, fractions, delta);
     double log_field = 0.0;
     for (std::size_t i = 1; i < drifted.size(); ++i) {
       log_field += LogFieldTotal(field, particle.pose * drifted[i], points[i], segment_[i].mount, m.log_field_floor);
@@ -224,9 +236,13 @@ void HierarchicalDpSlam::CloseSegment() {
   const Eigen::Vector2d sigma = DriftSigma(relative);
   std::vector<Pose2D> drifts;
   for (std::size_t k = 0; k < particles_.size(); ++k) drifts.push_back(SampleDrift(sigma));
-  std::vector<std::vector<Eigen::Vector2d>> points;
+  const std::vector<double> fractions = DriftFractions(relative);
+  // The climb's points of every scan after the shared first one.
+  std::vector<std::vector<Eigen::Vector2d>> points(segment_.size());
   if (options_.match_drift) {
-    for (const SegmentScan& s : segment_) points.push_back(MatchPoints(s.scan, use_, options_.match_beam_stride));
+    for (std::size_t i = 1; i < segment_.size(); ++i) {
+      points[i] = MatchPoints(segment_[i].scan, use_, options_.match_beam_stride);
+    }
   }
   std::vector<std::vector<Pose2D>> poses(particles_.size());
   std::vector<double> log_likelihoods(particles_.size());
@@ -235,8 +251,9 @@ void HierarchicalDpSlam::CloseSegment() {
   for (int i = 0; i < count; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const Particle& p = particles_[k];
-    const Pose2D drift = options_.match_drift ? MatchDrift(p, relative, sigma, points, drifts[k]) : drifts[k];
-    const std::vector<Pose2D> drifted = SpreadDrift(relative, drift);
+    const Pose2D drift =
+        options_.match_drift ? MatchDrift(p, relative, fractions, sigma, points, drifts[k]) : drifts[k];
+    const std::vector<Pose2D> drifted = SpreadDrift(relative, fractions, drift);
     const AncestryGrid::View view = grid_.MakeView(p.node);
     const auto lookup = [&](const LatticeCell& c) { return grid_.Find(view, c); };
     double log_likelihood = 0.0;

@@ -105,6 +105,11 @@ struct HierarchicalDpSlamOptions {
 /// error accrued along the segment swings the positions after it. A segment that does not translate uses the fraction of its
 /// rotation, one that does not move at all the fraction of its poses. Empty in, empty out.
 std::vector<Pose2D> SpreadDrift(const std::vector<Pose2D>& segment, const Pose2D& delta);
+/// The fractions f_i SpreadDrift spreads the drift by, for a segment.
+std::vector<double> DriftFractions(const std::vector<Pose2D>& segment);
+/// SpreadDrift with the segment's DriftFractions computed once (a climb spreads many drifts).
+std::vector<Pose2D> SpreadDrift(const std::vector<Pose2D>& segment, const std::vector<double>& fractions,
+                                const Pose2D& delta);
 
 class HierarchicalDpSlam {
  public:
@@ -164,8 +169,9 @@ class HierarchicalDpSlam {
   Eigen::Vector2d DriftSigma(const std::vector<Pose2D>& segment) const;
   Pose2D SampleDrift(const Eigen::Vector2d& sigma);
   // The top of the segment's posterior over the drift in the map of `particle`, climbed from `start`.
-  Pose2D MatchDrift(const Particle& particle, const std::vector<Pose2D>& segment, const Eigen::Vector2d& sigma,
-                    const std::vector<std::vector<Eigen::Vector2d>>& points, const Pose2D& start) const;
+  Pose2D MatchDrift(const Particle& particle, const std::vector<Pose2D>& segment, const std::vector<double>& fractions,
+                    const Eigen::Vector2d& sigma, const std::vector<std::vector<Eigen::Vector2d>>& points,
+                    const Pose2D& start) const;
   int Threads() const;
   std::size_t Best() const;
   // The current segment's low-level best poses after its first (shared) one, relative to its start.
