@@ -2,7 +2,8 @@
 # Sub-maps and loop closure of the dpslam pipeline on the shared logs.
 #   bash bench/submap_bench.sh [SEED]          (default seed 1; build first: make build)
 # intel: offline_mapper --pipeline dpslam, then evaluate_submaps against intel-reference.tum
-# (consecutive sub-map start poses within 0.05 m and 1 deg). malaga and loop5: loop_check (the last
+# (consecutive sub-map start poses within 0.05 m and 1 deg) and bench/submap_support.py (the same
+# pairs against a match of their two start scans alone: whose relative pose the scans support). malaga and loop5: loop_check (the last
 # 20 scans' endpoints at the final estimate against the first half's map). Prints each tool's
 # RESULT line with the log's name and the wall seconds of the mapping.
 set -euo pipefail
@@ -18,6 +19,8 @@ wall() { /usr/bin/python3 -c "import json,sys; print('%.1f' % json.load(open(sys
 "$run" offline_mapper --bag "$work/intel.bag" --pipeline dpslam --seed "$seed" --out "$work/intel" --no-progress > /dev/null
 echo "intel ($(wall "$work/intel/stats.json") s wall): $("$run" evaluate_submaps \
   "$datasets/laser2d/radish/intel-reference.tum" "$work/intel/submaps.json" | tail -n 1)"
+echo "intel support: $(/usr/bin/python3 "$root/bench/submap_support.py" "$datasets/laser2d/radish/intel-noisy-odom.log" \
+  "$datasets/laser2d/radish/intel-reference.tum" "$work/intel" | tail -n 1)"
 echo "intel ATE: $("$run" evaluate_trajectory "$datasets/laser2d/radish/intel-reference.tum" "$work/intel/trajectory.tum" | tail -n 1)"
 
 "$run" carmen_to_bag "$datasets/laser2d/radish/malaga-campus-loop-raw.log" "$work/malaga.bag" > /dev/null
