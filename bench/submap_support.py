@@ -2,9 +2,13 @@
 """Which relative pose of each sub-map pair the scans themselves support: the estimate's or the
 reference's.
 
-    /usr/bin/python3 bench/submap_support.py LOG.log REF.tum RUN_DIR [RUN_DIR ...]
+    /usr/bin/python3 bench/submap_support.py LOG REF.tum RUN_DIR [RUN_DIR ...]
 
-LOG is the CARMEN log the runs mapped (its FLASER scans); each RUN_DIR is an offline_mapper output
+LOG is what the runs mapped: a CARMEN log (its FLASER scans) or a bag (its /scan messages, the laser
+mount from /tf_static; REF.tum is then the ground_truth.tum that offline_mapper writes for a bag
+with /ground_truth/odom, which checks the method: against an exact reference the reference must
+come out nearer the scan match, and the difference of squares must equal the estimate's own
+error against it). Each RUN_DIR is an offline_mapper output
 folder (its submaps.json: the start poses as each sub-map froze them). For every pair of consecutive sub-maps, the two start
 scans are matched against each other alone (no map, no odometry, no trajectory): the second scan's
 endpoints are scored in a likelihood field of the first's (Gaussian of the distance to the nearest
@@ -43,6 +47,30 @@ SIGMA = 0.02
 CELL = 0.01
 LOG_FLOOR = -4.5  # log of the field 3 sigma from every endpoint
 TOLERANCE = (0.05, 1.0)  # the sub-map criterion: metres, degrees
+
+
+def read_bag_scans(path, max_range):
+    """/scan messages of a bag by stamp as (N, 2) laser-frame points, and the laser's mount (x, y,
+    heading) on base_link from /tf_static."""
+    import rosbag  # Debian's python3-rosbag, only needed for a bag
+    scans, frame, mounts = {}, None, {}
+    with rosbag.Bag(path) as bag:
+        for topic, message, _ in bag.read_messages(topics=['/scan', '/tf_static']):
+            if topic == '/tf_static':
+                for t in message.transforms:
+                    q = t.transform.rotation
+                    mounts[(t.header.frame_id, t.child_frame_id)] = (
+                        t.transform.translation.x, t.transform.translation.y,
+                        2.0 * math.atan2(q.z, q.w))
+                continue
+            frame = message.header.frame_id
+            r = np.array(message.ranges, float)
+            a = message.angle_min + message.angle_increment * np.arange(len(r))
+            ok = np.isfinite(r) & (r >= message.range_min) & (r <= min(message.range_max, max_range))
+            scans[round(message.header.stamp.to_sec(), 4)] = np.stack([r[ok] * np.cos(a[ok]), r[ok] * np.sin(a[ok])], 1)
+    if ('base_link', frame) not in mounts:
+        sys.exit('submap_support: %s has no /tf_static base_link -> %s' % (path, frame))
+    return scans, mounts[('base_link', frame)]
 
 
 def likelihood_field(points):
@@ -163,10 +191,14 @@ def report(run_dir, pairs):
 def main(argv):
     if len(argv) < 4:
         sys.exit(__doc__)
-    scans, offset = read_scans(argv[1], max_range=12.0)
+    if argv[1].endswith('.bag'):
+        scans, mount = read_bag_scans(argv[1], max_range=12.0)
+    else:
+        scans, offset = read_scans(argv[1], max_range=12.0)
+        mount = (offset, 0.0, 0.0)
     reference = read_tum(argv[2])
     for run_dir in argv[3:]:
-        report(run_dir, analyse(scans, (offset, 0.0, 0.0), reference, run_dir))
+        report(run_dir, analyse(scans, mount, reference, run_dir))
 
 
 if __name__ == '__main__':
