@@ -18,10 +18,12 @@
   <arg name="odom_frame" default="odom"/>
   <arg name="map_frame" default="map"/>
   <arg name="config" default="$(find sar_slam)/config/dpslam.yaml" doc="yaml of the node's parameters"/>
-  <arg name="use_sim_time" default="false" doc="true when a bag replay publishes /clock"/>
+  <arg name="use_sim_time" default="false"
+       doc="true when a bag replay publishes /clock; false leaves /use_sim_time as another launch set it"/>
   <arg name="rviz" default="false" doc="start rviz with config/sar_slam.rviz"/>
 
-  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- Set only when asked: replay.launch, included beside this file, sets it true itself. -->
+  <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
 
   <node pkg="sar_slam" type="dpslam_node" name="dpslam" output="screen" required="true">
     <!-- OpenMP threads sleep between the filter's parallel steps instead of spinning, which would

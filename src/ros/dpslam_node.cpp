@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -24,6 +25,8 @@
 namespace sar_slam::ros_bridge {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 const char* ToString(tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
   switch (reason) {
@@ -57,15 +60,15 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
       filter_(std::make_unique<core::DpSlamFilter>(options.dpslam, options.seed)),
       cutter_(std::make_unique<core::SubmapCutter>(options.submap)) {
   // Latched, as gmapping and map_server do: rviz or a planner that starts later still gets the map.
-  map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(kMapTopic, kLatchedQueueSize, true);
-  metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>(kMapMetadataTopic, kLatchedQueueSize, true);
-  pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(kDpSlamPoseTopic, kPublisherQueueSize);
-  particles_pub_ = nh.advertise<geometry_msgs::PoseArray>(kDpSlamParticlesTopic, kPublisherQueueSize);
+  map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(Relative(kMapTopic), kLatchedQueueSize, true);
+  metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>(Relative(kMapMetadataTopic), kLatchedQueueSize, true);
+  pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(Relative(kDpSlamPoseTopic), kPublisherQueueSize);
+  particles_pub_ = nh.advertise<geometry_msgs::PoseArray>(Relative(kDpSlamParticlesTopic), kPublisherQueueSize);
   entropy_pub_ = private_nh.advertise<std_msgs::Float64>("entropy", kPublisherQueueSize);
   // Not latched: every sub-map matters to the levels above, so they get a deep queue instead.
-  submap_pub_ = nh.advertise<sar_slam::Submap>(kDpSlamSubmapTopic, kSubmapQueueSize);
+  submap_pub_ = nh.advertise<sar_slam::Submap>(Relative(kDpSlamSubmapTopic), kSubmapQueueSize);
   if (options_.publish_trajectory) {
-    trajectory_pub_ = nh.advertise<nav_msgs::Path>(kTrajectoryTopic, kLatchedQueueSize, true);
+    trajectory_pub_ = nh.advertise<nav_msgs::Path>(Relative(kTrajectoryTopic), kLatchedQueueSize, true);
   }
   ros::NodeHandle service_nh(private_nh);
   service_nh.setCallbackQueue(&service_queue_);
@@ -73,6 +76,10 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
   reset_srv_ = service_nh.advertiseService("reset", &DpSlamNode::Reset, this);
   save_state_srv_ = service_nh.advertiseService("save_state", &DpSlamNode::SaveState, this);
   load_state_srv_ = service_nh.advertiseService("load_state", &DpSlamNode::LoadState, this);
+  // slam_gmapping's: the current map on request, in the node's namespace.
+  ros::NodeHandle map_service_nh(nh);
+  map_service_nh.setCallbackQueue(&service_queue_);
+  dynamic_map_srv_ = map_service_nh.advertiseService("dynamic_map", &DpSlamNode::DynamicMap, this);
 
   updater_.setHardwareID("none");
   updater_.add("DP-SLAM", this, &DpSlamNode::Diagnose);
@@ -86,7 +93,7 @@ DpSlamNode::DpSlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh, const cor
   submap_worker_ = std::thread([this] { SubmapLoop(); });
 
   const auto queue = static_cast<std::uint32_t>(options_.scan_queue_size);
-  scan_sub_.subscribe(nh, kScanTopic, queue);
+  scan_sub_.subscribe(nh, Relative(kScanTopic), queue);
   scan_sub_.registerCallback(&DpSlamNode::OnScanReceived, this);
   scan_filter_ = std::make_unique<MessageFilter>(scan_sub_, tf_buffer_, options_.odom_frame, queue, nh);
   scan_filter_->registerCallback(&DpSlamNode::OnScan, this);
@@ -169,6 +176,7 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     detail << "stamp " << msg->header.stamp << ", " << msg->ranges.size() << " beams";
     if (verdict == core::ScanVerdict::kInvalidHeader) detail << ": " << core::ValidateScan(input.scan);
     if (verdict == core::ScanVerdict::kBeamCountChanged) detail << " (the first scan had " << first_beam_count << ")";
+    if (verdict == core::ScanVerdict::kNoUsableBeams) detail << ", every range NaN, -inf or below range_min";
     Drop(core::ToString(verdict), detail.str());
     return;
   }
@@ -189,6 +197,16 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     gate_.MarkUsed(input.scan.stamp);
+  }
+  const core::BeamCounts beams = core::CountBeams(input.scan);
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.beams += beams;
+  }
+  if (beams.invalid > 0) {
+    ROS_WARN_STREAM_THROTTLE(10.0, "dpslam: " << beams.invalid << " of the " << input.scan.ranges.size()
+                                              << " ranges of a scan are NaN (REP-117: an erroneous reading);"
+                                                 " those beams are ignored, the rest used (counts on /diagnostics)");
   }
 
   bool replaced = false;
@@ -224,11 +242,16 @@ void DpSlamNode::WorkerLoop() {
 void DpSlamNode::Process(const core::ScanInput& input) {
   std::lock_guard<std::mutex> filter_lock(filter_mutex_);
   const auto start = std::chrono::steady_clock::now();
+  if (continue_odometry_) {
+    filter_->ContinueOdometryFrom(input.odom_pose);
+    continue_odometry_ = false;
+  }
   filter_->AddScan(input.scan, input.odom_pose, input.laser_mount);
   CutSubmap(input);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const double stamp = input.scan.stamp;
+  last_scan_stamp_ = stamp;
   const core::Pose2D best = filter_->BestPose();
   const std::vector<core::WeightedPose> particles = filter_->Particles();
   {
@@ -282,6 +305,20 @@ void DpSlamNode::CutSubmap(const core::ScanInput& input) {
     submap_queue_.push_back(std::move(frozen));
   }
   submap_cv_.notify_one();
+}
+
+void DpSlamNode::RestartSubmaps(std::size_t first_scan) {
+  std::size_t discarded = 0;
+  {
+    std::lock_guard<std::mutex> lock(submap_mutex_);
+    discarded = submap_queue_.size();
+    submap_queue_.clear();
+  }
+  if (discarded > 0) {
+    ROS_INFO_STREAM("dpslam: " << discarded << " sub-map(s) of the map given up were not published");
+  }
+  cutter_ = std::make_unique<core::SubmapCutter>(options_.submap, cutter_->next_id());
+  cutter_first_scan_ = first_scan;
 }
 
 void DpSlamNode::SubmapLoop() {
@@ -345,6 +382,16 @@ bool DpSlamNode::SaveMap(SaveFile::Request& request, SaveFile::Response& respons
   return true;
 }
 
+bool DpSlamNode::DynamicMap(nav_msgs::GetMap::Request& /*request*/, nav_msgs::GetMap::Response& response) {
+  std::lock_guard<std::mutex> lock(filter_mutex_);
+  if (!last_scan_stamp_) {
+    ROS_WARN_THROTTLE(5.0, "dpslam: dynamic_map asked before the first scan was processed: no map yet");
+    return false;  // as slam_gmapping: the call fails until there is a map
+  }
+  response.map = ToRosOccupancyGrid(filter_->BestMap(), *last_scan_stamp_, options_.map_frame);
+  return true;
+}
+
 bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigger::Response& response) {
   std::lock_guard<std::mutex> filter_lock(filter_mutex_);
   std::size_t discarded = 0;
@@ -355,9 +402,10 @@ bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigge
   }
   for (std::size_t i = 0; i < discarded; ++i) Drop("reset", "a scan waiting for the filter was discarded by ~reset");
   filter_ = std::make_unique<core::DpSlamFilter>(options_.dpslam, options_.seed);
-  cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
-  cutter_first_scan_ = 0;
+  RestartSubmaps(0);
+  continue_odometry_ = false;
   last_map_stamp_.reset();
+  last_scan_stamp_.reset();
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     gate_.Reset();
@@ -375,14 +423,26 @@ bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigge
 
 bool DpSlamNode::SaveState(SaveFile::Request& request, SaveFile::Response& response) {
   std::lock_guard<std::mutex> lock(filter_mutex_);
-  std::ofstream out(request.path, std::ios::binary);
-  const core::Status status = out ? filter_->SaveState(out) : core::Status::Error("cannot open it for writing");
+  // A regular file is written beside the target and renamed over it once complete, so a failed
+  // write (a full disk) leaves the last good state in place. Anything else (a FIFO, a device) is
+  // written directly.
+  std::error_code error;
+  const bool replace = !fs::exists(request.path, error) || fs::is_regular_file(request.path, error);
+  const std::string target = replace ? request.path + ".partial" : request.path;
+  std::ofstream out(target, std::ios::binary);
+  core::Status status = out ? filter_->SaveState(out) : core::Status::Error("cannot open it for writing");
   out.close();
-  response.success = status.ok() && static_cast<bool>(out);
+  if (status.ok() && !out) status = core::Status::Error("write failed");
+  if (replace && status.ok()) {
+    fs::rename(target, request.path, error);
+    if (error) status = core::Status::Error("cannot rename " + target + " to it: " + error.message());
+  }
+  if (replace && !status.ok()) fs::remove(target, error);
+  response.success = status.ok();
   response.message = response.success ? "wrote the state after " + std::to_string(filter_->scans_processed()) +
                                             " scans to " + request.path
-                                      : "cannot save the state to '" + request.path + "': " +
-                                            (status.ok() ? std::string("write failed") : status.message());
+                                      : "cannot save the state to '" + request.path + "': " + status.message() +
+                                            " (a state file already there is unchanged)";
   return true;
 }
 
@@ -397,15 +457,19 @@ bool DpSlamNode::LoadState(SaveFile::Request& request, SaveFile::Response& respo
     return true;
   }
   // The loaded run's sub-maps were cut (and published) by the run that saved it: cut anew from here.
-  cutter_ = std::make_unique<core::SubmapCutter>(options_.submap);
-  cutter_first_scan_ = filter_->scans_processed();
+  RestartSubmaps(filter_->scans_processed());
+  continue_odometry_ = true;
   last_map_stamp_.reset();
+  last_scan_stamp_.reset();
+  if (filter_->scans_processed() > 0) last_scan_stamp_ = filter_->BestTrajectory().back().stamp;
   {
     std::lock_guard<std::mutex> stats_lock(stats_mutex_);
     map_to_odom_.reset();
   }
   response.message = "loaded " + request.path + ": " + std::to_string(filter_->scans_processed()) +
-                     " scans mapped; mapping continues with the next scan, map -> odom after it";
+                     " scans mapped; mapping continues with the next scan, map -> odom after it. The robot"
+                     " must stand where the saved run stopped: the next scan is taken to be there, whatever"
+                     " its odometry (a restarted driver begins a new odometry frame)";
   ROS_INFO_STREAM("dpslam: " << response.message);
   return true;
 }
@@ -438,6 +502,10 @@ void DpSlamNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("scans waiting for tf", s.waiting_for_tf());
   status.add("scans dropped", s.total_dropped());
   for (const auto& [reason, count] : s.dropped) status.add("dropped: " + reason, count);
+  status.add("beams: hits", s.beams.hits);
+  status.add("beams: no return (+inf or beyond range_max)", s.beams.no_return);
+  status.add("beams: too close (-inf or below range_min)", s.beams.too_close);
+  status.add("beams: invalid (NaN), ignored", s.beams.invalid);
   status.add("map updates", s.map_updates);
   status.add("submaps published", s.submaps);
   status.add("processing time last ms", 1000.0 * s.last_processing_seconds);

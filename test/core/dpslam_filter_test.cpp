@@ -334,6 +334,47 @@ TEST(DpSlamFilter, LoadedStateContinuesExactlyWithTheOdometryScaleEstimated) {
   LoadedStateContinuesExactly(kProposals[0], true);
 }
 
+// A state loaded "tomorrow": the base driver has started again, so the odometry begins a new frame
+// at the saved run's last pose. ContinueOdometryFrom says where the robot is in that frame; the run
+// then goes on as the uninterrupted one (to rounding: the steps are computed in another frame).
+// Without it the first step is the whole distance the saved run drove.
+TEST(DpSlamFilter, ALoadedStateContinuesInARestartedOdometryFrame) {
+  DriveOptions drive;
+  const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 120, &drive);
+  DpSlamOptions options;
+  options.particles = 6;
+  options.resample_fraction = 0.9;
+  DpSlamFilter uninterrupted(options, 11), first_half(options, 11);
+  std::stringstream state;
+  for (std::size_t i = 0; i < frames.size(); i += 3) {
+    uninterrupted.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+    if (i <= 57) first_half.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+  }
+  ASSERT_TRUE(first_half.SaveState(state).ok());
+  const std::string saved = state.str();
+  const Pose2D restart = frames[57].odom.inverse();  // the new frame: identity at the saved scan
+  ASSERT_GT(frames[57].odom.translation().norm(), 2.0) << "the saved run must have driven somewhere";
+
+  DpSlamFilter resumed(options, 999), unaware(options, 999);
+  std::istringstream in_resumed(saved), in_unaware(saved);
+  ASSERT_TRUE(resumed.LoadState(in_resumed).ok());
+  ASSERT_TRUE(unaware.LoadState(in_unaware).ok());
+  resumed.ContinueOdometryFrom(Pose2D::Identity());
+  for (std::size_t i = 60; i < frames.size(); i += 3) {
+    resumed.AddScan(frames[i].scan, restart * frames[i].odom, drive.laser_mount);
+    unaware.AddScan(frames[i].scan, restart * frames[i].odom, drive.laser_mount);
+  }
+  const Trajectory2D a = uninterrupted.BestTrajectory(), b = resumed.BestTrajectory(), c = unaware.BestTrajectory();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i].pose.x, b[i].pose.x, 1e-6) << "scan " << i;
+    EXPECT_NEAR(a[i].pose.y, b[i].pose.y, 1e-6) << "scan " << i;
+    EXPECT_NEAR(a[i].pose.theta, b[i].pose.theta, 1e-6) << "scan " << i;
+  }
+  EXPECT_GT((a.back().pose.translation() - c.back().pose.translation()).norm(), 1.0)
+      << "without ContinueOdometryFrom the first step after loading is the saved run's whole drive";
+}
+
 TEST(DpSlamFilter, BadStateFilesAreRefusedAndLeaveTheFilterUnchanged) {
   const DriveOptions drive;
   const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 30);

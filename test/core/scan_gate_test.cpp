@@ -45,10 +45,33 @@ TEST(ScanGate, NonFiniteRangesPassAndABadHeaderDoesNotFixTheBeamCount) {
   EXPECT_EQ(gate.beam_count(), 60u);
 }
 
+// A blinded laser: every beam NaN, -inf or too close says nothing, and the scan is dropped; one
+// usable beam (a hit or a no-return) is enough to keep it.
+TEST(ScanGate, AScanWithoutAUsableBeamIsDropped) {
+  ScanGate gate;
+  LaserScan blind = Scan(1.0, 30);
+  for (std::size_t i = 0; i < 30; ++i) {
+    blind.ranges[i] = i % 3 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                      : i % 3 == 1 ? -std::numeric_limits<float>::infinity()
+                                   : 0.01f;  // below range_min
+  }
+  const BeamCounts counts = CountBeams(blind);
+  EXPECT_EQ(counts.invalid, 10u);
+  EXPECT_EQ(counts.too_close, 20u);
+  EXPECT_EQ(counts.usable(), 0u);
+  EXPECT_EQ(gate.Check(blind), ScanVerdict::kNoUsableBeams);
+  EXPECT_EQ(gate.beam_count(), 30u);  // its header was fine
+  LaserScan open = blind;
+  open.ranges[4] = std::numeric_limits<float>::infinity();  // nothing within range_max there
+  EXPECT_EQ(CountBeams(open).no_return, 1u);
+  EXPECT_EQ(gate.Check(open), ScanVerdict::kAccepted);
+}
+
 TEST(ScanGate, NamesItsVerdictsAsTheOfflineStatsDo) {
   EXPECT_STREQ(ToString(ScanVerdict::kInvalidHeader), "invalid_scan_header");
   EXPECT_STREQ(ToString(ScanVerdict::kBeamCountChanged), "beam_count_changed");
   EXPECT_STREQ(ToString(ScanVerdict::kStampNotIncreasing), "stamp_not_increasing");
+  EXPECT_STREQ(ToString(ScanVerdict::kNoUsableBeams), "no_usable_beams");
 }
 
 TEST(ScanGate, ResetForgetsBeamCountAndStamp) {

@@ -90,6 +90,20 @@ TEST(SubmapCutter, ScanCountLimitCountsTheSharedBoundaryScan) {
   EXPECT_EQ(cuts, (std::vector<bool>{false, false, true, false, true, false, true}));
 }
 
+// A cutter started again (the node's ~reset and load_state) goes on with the ids it is given.
+TEST(SubmapCutter, IdsStartAtTheGivenNumber) {
+  SubmapCutter cutter(Limits(100.0, 100.0, 2), 7);
+  EXPECT_EQ(cutter.next_id(), 7u);
+  Trajectory2D best;
+  for (int i = 0; i < 3; ++i) {
+    best.emplace_back(i, Pose2D(1.0 * i, 0.0, 0.0));
+    if (cutter.Push(OneBeamScan(i, 1.0f), Pose2D(1.0 * i, 0, 0), Pose2D())) {
+      EXPECT_EQ(cutter.Cut(best, OneParticle(best)).id, 7u + static_cast<unsigned>(i) - 1u);
+    }
+  }
+  EXPECT_EQ(cutter.next_id(), 9u);
+}
+
 TEST(SubmapCutter, ConsecutiveSubmapsShareTheBoundaryEvenWhenTheBestLineageSwitches) {
   SubmapCutter cutter(Limits(100.0, 100.0, 3));
   Trajectory2D best;

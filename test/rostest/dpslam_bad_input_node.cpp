@@ -4,7 +4,8 @@
 // every stamp, base_link -> base_laser static). Each scan is sent alone and the test waits until
 // the node's diagnostics account for it (received, and processed, dropped or waiting for tf), so
 // the counts are exact: no scan is dropped for being busy. The sequence: good scans, one with NaN
-// and +-inf ranges (REP-117: processed), a changed beam count, an older and an equal stamp, an
+// and +-inf ranges (REP-117: processed, its beams counted by kind), one whose every range is NaN
+// (a blinded laser: dropped), a changed beam count, an older and an equal stamp, an
 // invalid header, an empty frame id, a stamp older than tf's cache, three scans in a frame tf has
 // never heard of (the MessageFilter queue holds 2: one is pushed out, two wait), then good scans
 // again. The node must stay up, count each drop under its reason, and still serve /map; save_map
@@ -16,6 +17,7 @@
 
 #include "../support/dpslam_harness.h"
 
+#include <nav_msgs/GetMap.h>
 #include <std_srvs/Trigger.h>
 
 #include <fcntl.h>
@@ -70,6 +72,10 @@ TEST(DpSlamBadInput, NothingIsPublishedBeforeTheFirstScan) {
   const SaveFile::Response saved = SaveMap("/tmp/never_written");
   EXPECT_FALSE(saved.success);
   EXPECT_NE(saved.message.find("no scan processed yet"), std::string::npos) << saved.message;
+  // dynamic_map is there, and fails until there is a map (as slam_gmapping's does).
+  ASSERT_TRUE(ros::service::waitForService("/dynamic_map", ros::Duration(10.0)));
+  nav_msgs::GetMap none;
+  EXPECT_FALSE(ros::service::call("/dynamic_map", none));
 }
 
 TEST(DpSlamBadInput, EveryBadScanIsDroppedAndCountedUnderItsReason) {
@@ -87,6 +93,9 @@ TEST(DpSlamBadInput, EveryBadScanIsDroppedAndCountedUnderItsReason) {
   rep117.ranges[2] = -std::numeric_limits<float>::infinity();
   h.Send(rep117);
   EXPECT_EQ(h.Count("scans processed"), 5u);
+  sensor_msgs::LaserScan blind = h.Scan(h.Stamp(0.45));
+  std::fill(blind.ranges.begin(), blind.ranges.end(), std::numeric_limits<float>::quiet_NaN());
+  h.Send(blind);
 
   h.Send(h.Scan(h.Stamp(0.5), kBeams - 1));  // changed beam count
   h.Send(h.Scan(h.Stamp(0.3)));              // older than the last one used
@@ -99,10 +108,11 @@ TEST(DpSlamBadInput, EveryBadScanIsDroppedAndCountedUnderItsReason) {
   for (int i = 0; i < 3; ++i) h.Send(h.Scan(h.Stamp(0.7 + 0.1 * i), kBeams, "ghost_laser"));  // no tf ever
   for (int i = 0; i < 2; ++i) h.Send(h.Scan(h.Stamp(1.0 + 0.1 * i)));
 
-  EXPECT_EQ(h.Count("scans received"), 16u);
+  EXPECT_EQ(h.Count("scans received"), 17u);
   EXPECT_EQ(h.Count("scans processed"), 7u);
   EXPECT_EQ(h.Count("scans waiting for tf"), 2u);
-  EXPECT_EQ(h.Count("scans dropped"), 7u);
+  EXPECT_EQ(h.Count("scans dropped"), 8u);
+  EXPECT_EQ(h.Count("dropped: no_usable_beams"), 1u);
   EXPECT_EQ(h.Count("dropped: beam_count_changed"), 1u);
   EXPECT_EQ(h.Count("dropped: stamp_not_increasing"), 2u);
   EXPECT_EQ(h.Count("dropped: invalid_scan_header"), 1u);
@@ -111,6 +121,11 @@ TEST(DpSlamBadInput, EveryBadScanIsDroppedAndCountedUnderItsReason) {
   EXPECT_EQ(h.Count("dropped: tf_not_available"), 1u);
   EXPECT_EQ(h.Count("dropped: busy"), 0u);
   EXPECT_EQ(h.Count("particles"), 5u);
+  // The beams of the 7 processed scans by kind: the REP-117 scan's three, the rest hits.
+  EXPECT_EQ(h.Count("beams: hits"), 7 * kBeams - 3);
+  EXPECT_EQ(h.Count("beams: no return (+inf or beyond range_max)"), 1u);
+  EXPECT_EQ(h.Count("beams: too close (-inf or below range_min)"), 1u);
+  EXPECT_EQ(h.Count("beams: invalid (NaN), ignored"), 1u);
 
   // Still up, still mapping: the latest /map shows the room's walls and its free inside.
   ASSERT_TRUE(h.WaitFor([&] { return h.map.has_value() && h.Count("map updates") == 7; }));
@@ -149,6 +164,12 @@ TEST(DpSlamBadInput, SaveMapWritesWhatMapServes) {
     if (loaded.cells[i] != expected) ++differing;
   }
   EXPECT_EQ(differing, 0u);
+  // dynamic_map (slam_gmapping's service) serves the same map.
+  nav_msgs::GetMap dynamic;
+  ASSERT_TRUE(ros::service::call("/dynamic_map", dynamic));
+  EXPECT_EQ(dynamic.response.map.header.frame_id, "map");
+  EXPECT_EQ(dynamic.response.map.data, served.data);
+  EXPECT_EQ(dynamic.response.map.info.width, served.info.width);
   const SaveFile::Response unwritable = SaveMap("/proc/no_such_dir/map");
   EXPECT_FALSE(unwritable.success);
   EXPECT_NE(unwritable.message.find("cannot save the map"), std::string::npos) << unwritable.message;
@@ -195,6 +216,7 @@ TEST(DpSlamBadInput, SaveStateAndLoadStateRoundTripAndBadFilesAreRefused) {
   const SaveFile::Response saved = CallWithPath("/dpslam/save_state", first);
   ASSERT_TRUE(saved.success) << saved.message;
   EXPECT_EQ(saved.message, "wrote the state after 7 scans to " + first);
+  EXPECT_FALSE(fs::exists(first + ".partial")) << "the file written beside the target was left behind";
   { std::ofstream(dir / "garbage.state") << "not a state file"; }
   const SaveFile::Response garbage = CallWithPath("/dpslam/load_state", (dir / "garbage.state").string());
   EXPECT_FALSE(garbage.success);
@@ -221,7 +243,7 @@ TEST(DpSlamBadInput, ResetStartsANewMapFromTheSameSeed) {
   // The stamp check starts over too: a scan older than the last one before the reset is used.
   h.Send(h.Scan(h.Stamp(0.05)));
   EXPECT_EQ(h.Count("scans processed"), 8u);
-  EXPECT_EQ(h.Count("scans dropped"), 7u);
+  EXPECT_EQ(h.Count("scans dropped"), 8u);
 }
 
 }  // namespace

@@ -4,22 +4,22 @@
 // Data flow: /scan -> tf2_ros::MessageFilter (waits, bounded by ~scan_queue_size, until tf has
 // odom at the scan's stamp) -> OnScan (spinner thread: header, beam count and stamp checks, the
 // odometry and laser mount from tf) -> a short queue (kPendingScans) -> the worker thread runs the
-// filter and publishes. The queue takes a burst, such as the scans the MessageFilter releases
-// together once a late transform arrives, without losing any. When it is full, the oldest waiting
-// scan is dropped and counted ("busy"): no queue grows without bound, and a filter that cannot keep
-// up works on recent data. map -> odom is re-broadcast by a timer on the spinner.
+// filter and publishes. The queue takes a short burst (kPendingScans), such as the few scans the
+// MessageFilter releases together once a late transform arrives. When it is full, the oldest
+// waiting scan is dropped and counted ("busy"): no queue grows without bound, and a filter that
+// cannot keep up works on recent data. map -> odom is re-broadcast by a timer on the spinner.
 //
 // Threads and locks:
 //   spinner (ros::spin): scan and tf-failure callbacks, the tf timer, diagnostics.
-//   service thread (its own callback queue): save_map, save_state, load_state, reset. They hold
+//   service thread (its own callback queue): save_map, save_state, load_state, reset, dynamic_map. They hold
 //     the filter, for as long as a large state takes to write; on their own thread the spinner goes
 //     on meanwhile, so map -> odom and diagnostics keep coming and scans keep being counted (the
 //     worker waits, so a long call ends in `busy` drops, not in a silent subscriber queue).
 //   worker: filter_ (under filter_mutex_, which services also take).
 //   slot_mutex_ guards pending_ and stop_; stats_mutex_ guards stats_ and map_to_odom_;
 //   gate_mutex_ guards gate_ (the spinner checks scans, reset starts it again).
-//   Lock order: filter_mutex_ before stats_mutex_, slot_mutex_ and gate_mutex_; those three are
-//   never held together.
+//   Lock order: filter_mutex_ before stats_mutex_, slot_mutex_, gate_mutex_ and submap_mutex_;
+//   those four are never held together.
 #pragma once
 
 #include "sar_slam/core/dpslam/dpslam_filter.h"
@@ -32,6 +32,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <message_filters/subscriber.h>
+#include <nav_msgs/GetMap.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <ros/spinner.h>
@@ -54,7 +55,9 @@
 
 namespace sar_slam::ros_bridge {
 
-/// What the diagnostics report; counts cover the node's life (~reset keeps them).
+/// What the diagnostics report. The counts cover the node's life (~reset and load_state keep them);
+/// particles, effective_sample_size, resamplings, prior_floor and odometry_scale are the current
+/// filter's own (~reset starts them again).
 struct DpSlamNodeStats {
   std::uint64_t received = 0;      ///< messages on the scan topic
   std::uint64_t passed_tf = 0;     ///< scans the MessageFilter let through (tf had their odometry)
@@ -62,6 +65,7 @@ struct DpSlamNodeStats {
   std::uint64_t processed = 0;     ///< scans the filter ran on
   std::uint64_t map_updates = 0;   ///< /map publications
   std::uint64_t submaps = 0;       ///< /dpslam/submap publications
+  core::BeamCounts beams;          ///< the beams of the scans handed to the filter, by kind (REP-117)
   /// Drops by reason: a ScanVerdict name, "tf_<MessageFilter reason>", "no_odometry_at_stamp: ...",
   /// "no_laser_mount_transform: ...", "busy" (replaced in the slot), "reset" (waiting at ~reset).
   std::map<std::string, std::uint64_t> dropped;
@@ -108,8 +112,13 @@ class DpSlamNode {
   // Builds each queued sub-map's grid and publishes it, off the filter's thread (a grid of up to
   // max_scans scans would otherwise delay the next scan).
   void SubmapLoop();
+  // A new sub-map cutter from scan `first_scan` of the filter on (after ~reset or load_state): the
+  // ids go on from the old one's, and frozen sub-maps of the map given up are not published.
+  // Called with filter_mutex_ held.
+  void RestartSubmaps(std::size_t first_scan);
   void PublishMapToOdom(const ros::TimerEvent& event);
   bool SaveMap(SaveFile::Request& request, SaveFile::Response& response);
+  bool DynamicMap(nav_msgs::GetMap::Request& request, nav_msgs::GetMap::Response& response);
   bool Reset(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   // The filter's whole state to and from a file (core DpSlamFilter::SaveState / LoadState), so a
   // mapping run stopped today continues tomorrow from where it stopped.
@@ -142,19 +151,24 @@ class DpSlamNode {
   ros::ServiceServer reset_srv_;
   ros::ServiceServer save_state_srv_;
   ros::ServiceServer load_state_srv_;
+  ros::ServiceServer dynamic_map_srv_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;  ///< serves service_queue_
   ros::Timer tf_timer_;
   ros::Time last_map_to_odom_stamp_;  // spinner thread only
   diagnostic_updater::Updater updater_;
   ros::WallTimer diagnostics_timer_;
 
-  std::mutex filter_mutex_;  ///< guards filter_, cutter_, cutter_first_scan_ and last_map_stamp_
+  std::mutex filter_mutex_;  ///< guards filter_, continue_odometry_, cutter_, cutter_first_scan_ and the stamps
   std::unique_ptr<core::DpSlamFilter> filter_;
+  // Set by load_state: the next scan's odometry is where the saved run's last scan was
+  // (DpSlamFilter::ContinueOdometryFrom), whatever frame the odometry has now.
+  bool continue_odometry_ = false;
   // Sub-maps of the scans since the filter started, was reset or loaded a state (cutter_first_scan_
   // = scans_processed() then): a loaded state's earlier segments are not cut again.
   std::unique_ptr<core::SubmapCutter> cutter_;
   std::size_t cutter_first_scan_ = 0;
   std::optional<double> last_map_stamp_;
+  std::optional<double> last_scan_stamp_;  ///< of the last scan processed; unset before the first
 
   std::mutex slot_mutex_;  ///< guards pending_ and stop_
   std::condition_variable slot_cv_;

@@ -3,12 +3,18 @@
 // defaults those parameters take, so a launch file that sets nothing gets a consistent system.
 //
 // Frames follow REP-105 (map -> odom -> base_link -> sensors); topics are absolute, as they are
-// recorded in bags and as the datasets tools write them. Remapping still applies to them.
+// recorded in bags and as the datasets tools write them. Remapping still applies to them. The
+// dpslam node, slam_gmapping's drop-in, takes its topics relative (Relative below), as gmapping does,
+// so a launch's <group ns="robot2"> moves them with the node.
 #pragma once
 
 #include <cstdint>
 
 namespace sar_slam::ros_bridge {
+
+/// `topic` without its leading '/': resolved in the node's namespace (the root namespace gives the
+/// absolute name back).
+constexpr const char* Relative(const char* topic) { return topic[0] == '/' ? topic + 1 : topic; }
 
 // ---- frames (REP-105) ---------------------------------------------------------------------------
 /// World-fixed frame of the map; its transform to odom is corrected by SLAM and may jump.

@@ -239,6 +239,11 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   return Status::Ok();
 }
 
+template <typename Grid>
+void BasicDpSlamFilter<Grid>::ContinueOdometryFrom(const Pose2D& odom_pose) {
+  if (initialized_) last_odom_ = odom_pose;
+}
+
 template class BasicDpSlamFilter<AncestryGrid>;
 
 }  // namespace sar_slam::core

@@ -55,7 +55,8 @@ Eigen::Matrix3d CloudCovarianceInFrame(const std::vector<WeightedPose>& cloud, c
   return 0.5 * (covariance + covariance.transpose());
 }
 
-SubmapCutter::SubmapCutter(const SubmapOptions& options) : options_(options) {
+SubmapCutter::SubmapCutter(const SubmapOptions& options, std::uint32_t first_id)
+    : options_(options), next_id_(first_id) {
   const Status status = options.Validate();
   if (!status.ok()) throw std::invalid_argument("SubmapCutter: " + status.message());
 }

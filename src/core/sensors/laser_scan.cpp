@@ -13,6 +13,27 @@ BeamKind ClassifyRange(float range, float range_min, float range_max) {
   return BeamKind::kHit;
 }
 
+BeamCounts& BeamCounts::operator+=(const BeamCounts& other) {
+  hits += other.hits;
+  no_return += other.no_return;
+  too_close += other.too_close;
+  invalid += other.invalid;
+  return *this;
+}
+
+BeamCounts CountBeams(const LaserScan& scan) {
+  BeamCounts counts;
+  for (const float range : scan.ranges) {
+    switch (ClassifyRange(range, scan.range_min, scan.range_max)) {
+      case BeamKind::kHit: ++counts.hits; break;
+      case BeamKind::kNoReturn: ++counts.no_return; break;
+      case BeamKind::kTooClose: ++counts.too_close; break;
+      case BeamKind::kInvalid: ++counts.invalid; break;
+    }
+  }
+  return counts;
+}
+
 std::vector<Beam> ScanToBeams(const LaserScan& scan, const Pose2D& sensor_pose, BeamCounts* counts) {
   std::vector<Beam> beams(scan.ranges.size());
   BeamCounts local;

@@ -193,6 +193,13 @@ class BasicDpSlamFilter {
   /// equal this filter's options (an error names the mismatch); the other options are this filter's
   /// (a mapping run may go on with retuned noise). On any error the filter is left unchanged.
   Status LoadState(std::istream& in);
+  /// Takes `odom_pose` as the odometry at the last processed scan, so the next scan's odometry step
+  /// is measured from it. After LoadState the saved run's last odometry pose is that of its own
+  /// odometry frame; a driver started again begins a new frame, and the first step would then be
+  /// the whole distance the saved run drove. Odometry in any frame rigidly moved from the saved
+  /// one continues exactly as the uninterrupted run (only steps enter the filter). No effect
+  /// before the first scan.
+  void ContinueOdometryFrom(const Pose2D& odom_pose);
 
   /// How many scans have been processed.
   std::size_t scans_processed() const { return scans_processed_; }

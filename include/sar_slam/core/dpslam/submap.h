@@ -95,8 +95,10 @@ Submap BuildSubmapGrid(const FrozenSubmap& frozen);
 /// filter processed it; it decides from the odometry when a segment is complete.
 class SubmapCutter {
  public:
+  /// The first sub-map gets id `first_id` and each next one the next number (a cutter started
+  /// again after a reset goes on with the ids, so the levels above never see one twice).
   /// @throws std::invalid_argument when options.Validate() fails.
-  explicit SubmapCutter(const SubmapOptions& options);
+  explicit SubmapCutter(const SubmapOptions& options, std::uint32_t first_id = 0);
 
   /// Records the scan the filter just processed (the filter's scans_processed() must now be one
   /// more than before). @return true when the segment reached a limit: call Cut next.
@@ -117,6 +119,8 @@ class SubmapCutter {
   /// Odometry distance (m) and rotation (rad) of the current segment so far.
   double segment_distance() const { return distance_; }
   double segment_rotation() const { return rotation_; }
+  /// The id the next sub-map will get.
+  std::uint32_t next_id() const { return next_id_; }
 
  private:
   struct SegmentScan {

@@ -44,7 +44,14 @@ struct BeamCounts {
   std::size_t no_return = 0;
   std::size_t too_close = 0;
   std::size_t invalid = 0;
+
+  /// Beams that say something about the world: a hit, or free space up to range_max.
+  std::size_t usable() const { return hits + no_return; }
+  BeamCounts& operator+=(const BeamCounts& other);
 };
+
+/// The kinds of `scan`'s beams (ClassifyRange), counted.
+BeamCounts CountBeams(const LaserScan& scan);
 
 /// One beam, resolved: its direction and what it tells in the frame of the points.
 struct Beam {

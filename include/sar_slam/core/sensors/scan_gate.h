@@ -1,7 +1,10 @@
 // The checks every consumer of a scan stream makes before it uses a scan, in one place (the offline
 // mapper and the dpslam node): a usable header (ValidateScan), the beam count of the first usable
-// scan, and strictly increasing stamps. NaN and +-inf ranges pass: what they mean is REP-117's
-// business (ClassifyRange), not a reason to drop a scan.
+// scan, at least one beam that says something, and strictly increasing stamps. NaN and +-inf
+// ranges pass: what each beam means is REP-117's business (ClassifyRange), not a reason to drop a
+// scan. A scan with no hit and no free space at all (every range NaN, -inf or below range_min: a
+// blinded or failing laser) is dropped: it would only move the particles on odometry, and the
+// next scan's odometry step covers that anyway.
 #pragma once
 
 #include "sar_slam/core/sensors/laser_scan.h"
@@ -16,10 +19,12 @@ enum class ScanVerdict : std::uint8_t {
   kInvalidHeader,       ///< ValidateScan failed (increment, range limits, intensities)
   kBeamCountChanged,    ///< a different number of beams than the first usable scan
   kStampNotIncreasing,  ///< stamp equal to or older than the last scan marked used
+  kNoUsableBeams,       ///< no beam is a hit or a no-return (BeamCounts::usable() == 0)
 };
 
-/// "accepted", "invalid_scan_header", "beam_count_changed", "stamp_not_increasing": the reasons the
-/// offline mapper's stats.json and the node's diagnostics count drops under.
+/// "accepted", "invalid_scan_header", "beam_count_changed", "stamp_not_increasing",
+/// "no_usable_beams": the reasons the offline mapper's stats.json and the node's diagnostics count
+/// drops under.
 const char* ToString(ScanVerdict verdict);
 
 class ScanGate {
