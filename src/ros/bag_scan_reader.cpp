@@ -84,6 +84,12 @@ core::Status BagScanReader::ForEach(const std::function<bool(core::ScanInput&)>&
         drop(std::string("no_laser_mount_transform: ") + ToString(mount.failure));
         continue;
       }
+      const LaserPlane plane = ClassifyLaserPlane(mount.tilt);
+      if (plane == LaserPlane::kTilted) {
+        drop("laser_plane_tilted");
+        continue;
+      }
+      if (plane == LaserPlane::kUpsideDown) core::MirrorBeamAngles(&input.scan);
       input.odom_pose = *odom.pose;
       input.laser_mount = *mount.pose;
       const double stamp = input.scan.stamp;

@@ -192,6 +192,22 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     Drop(std::string("no_laser_mount_transform: ") + ToString(mount.failure), mount.error);
     return;
   }
+  switch (ClassifyLaserPlane(mount.tilt)) {
+    case LaserPlane::kLevel: break;
+    case LaserPlane::kUpsideDown:
+      core::MirrorBeamAngles(&input.scan);
+      ROS_INFO_STREAM_ONCE("dpslam: laser frame '" << msg->header.frame_id << "' is mounted upside down in '"
+                                                   << options_.base_frame << "': its beams are mirrored");
+      break;
+    case LaserPlane::kTilted: {
+      std::ostringstream detail;
+      detail << "laser frame '" << msg->header.frame_id << "' is tilted " << mount.tilt * 180.0 / M_PI
+             << " deg from '" << options_.base_frame << "' (more than " << kMaxLaserTiltRadians * 180.0 / M_PI
+             << " deg from level or upside down): its scans do not lie in the map's plane";
+      Drop("laser_plane_tilted", detail.str());
+      return;
+    }
+  }
   input.odom_pose = *odom.pose;
   input.laser_mount = *mount.pose;
   {

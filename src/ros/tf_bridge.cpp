@@ -4,6 +4,7 @@
 
 #include <tf2/exceptions.h>
 
+#include <algorithm>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -126,7 +127,17 @@ Pose2DLookup TfBridge::LookupPose2D(const std::string& target_frame, const std::
   Pose2DLookup lookup;
   lookup.pose = *pose;
   lookup.transform_stamp = used.header.stamp;
+  // The z component of the rotated z axis, 1 - 2 (x^2 + y^2) of the unit quaternion.
+  const geometry_msgs::Quaternion& q = used.transform.rotation;
+  const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+  lookup.tilt = std::acos(std::clamp(1.0 - 2.0 * (q.x * q.x + q.y * q.y) / norm2, -1.0, 1.0));
   return Record(std::move(lookup), held);
+}
+
+LaserPlane ClassifyLaserPlane(double tilt) {
+  if (tilt <= kMaxLaserTiltRadians) return LaserPlane::kLevel;
+  if (tilt >= M_PI - kMaxLaserTiltRadians) return LaserPlane::kUpsideDown;
+  return LaserPlane::kTilted;
 }
 
 Pose2DLookup TfBridge::WaitForPose2D(const std::string& target_frame, const std::string& source_frame,

@@ -10,7 +10,10 @@
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <vector>
 #include <unistd.h>
 
 namespace sar_slam::ros_bridge {
@@ -110,6 +113,80 @@ TEST_F(BagScanReaderTest, ReportsUnreadableBagsAndWrongTopics) {
   const core::Status no_scans = wrong_topic.Open({bag_path_, "/laser", "", ""});
   ASSERT_FALSE(no_scans.ok());
   EXPECT_NE(no_scans.message().find("no messages on /laser"), std::string::npos) << no_scans.message();
+}
+
+// A bag like the fixture's, the laser rolled by `roll` rad about its x axis on base_link, and beam i
+// reading ranges[i].
+void WriteRolledLaserBag(const std::string& path, double roll, const std::vector<float>& ranges) {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  tf2_msgs::TFMessage statics;
+  geometry_msgs::TransformStamped mount = Tf(1.0, "base_link", "base_laser", 0.1);
+  mount.transform.rotation.x = std::sin(roll / 2);
+  mount.transform.rotation.y = 0.0;
+  mount.transform.rotation.z = 0.0;
+  mount.transform.rotation.w = std::cos(roll / 2);
+  statics.transforms.push_back(mount);
+  bag.write("/tf_static", ros::Time(1.0), statics);
+  for (int i = 0; i <= 4; ++i) {
+    tf2_msgs::TFMessage tf;
+    tf.transforms.push_back(Tf(1.0 + 0.5 * i, "odom", "base_link", 0.05 * i));
+    bag.write("/tf", ros::Time(1.0 + 0.5 * i), tf);
+  }
+  for (int i = 0; i < 3; ++i) {
+    sensor_msgs::LaserScan scan;
+    scan.header.stamp = ros::Time(1.25 + 0.5 * i);
+    scan.header.frame_id = "base_laser";
+    scan.angle_min = -1.0f;
+    scan.angle_increment = 0.2f;
+    scan.angle_max = 1.0f;
+    scan.range_min = 0.1f;
+    scan.range_max = 5.0f;
+    scan.ranges = ranges;
+    bag.write("/scan", scan.header.stamp, scan);
+  }
+}
+
+std::vector<core::ScanInput> ReadAll(const std::string& path, BagScanReader* reader) {
+  std::vector<core::ScanInput> inputs;
+  EXPECT_TRUE(reader->Open({path, "", "", ""}).ok());
+  EXPECT_TRUE(reader->ForEach([&inputs](core::ScanInput& input) {
+    inputs.push_back(input);
+    return true;
+  }).ok());
+  return inputs;
+}
+
+// A laser mounted upside down sweeps its beams the other way seen from above: its scans are
+// mirrored, so the same wall seen by it (ranges in the opposite order) lands where the level
+// laser's does. A laser whose plane is tilted beyond kMaxLaserTiltRadians is refused.
+TEST_F(BagScanReaderTest, AnUpsideDownLaserIsMirroredAndATiltedOneRefused) {
+  std::vector<float> ranges(11);
+  for (std::size_t i = 0; i < ranges.size(); ++i) ranges[i] = 1.0f + 0.1f * static_cast<float>(i);
+  const std::vector<float> reversed(ranges.rbegin(), ranges.rend());
+  const std::string level = (dir_ / "level.bag").string(), upside_down = (dir_ / "upside_down.bag").string(),
+                    slight = (dir_ / "slight.bag").string(), tilted = (dir_ / "tilted.bag").string();
+  WriteRolledLaserBag(level, 0.0, ranges);
+  WriteRolledLaserBag(upside_down, M_PI, reversed);
+  WriteRolledLaserBag(slight, 0.03, ranges);  // 1.7 deg: within the tolerance
+  WriteRolledLaserBag(tilted, 0.5, ranges);   // 29 deg
+
+  BagScanReader a, b, c, d;
+  const std::vector<core::ScanInput> seen_level = ReadAll(level, &a), seen_upside_down = ReadAll(upside_down, &b);
+  ASSERT_EQ(seen_level.size(), 3u);
+  ASSERT_EQ(seen_upside_down.size(), 3u);
+  EXPECT_FLOAT_EQ(seen_upside_down[0].scan.angle_min, 1.0f);
+  EXPECT_FLOAT_EQ(seen_upside_down[0].scan.angle_increment, -0.2f);
+  EXPECT_NEAR(seen_upside_down[0].laser_mount.theta, 0.0, 1e-12);  // its x axis still points ahead
+  const std::vector<core::Beam> beams_level = core::ScanToBeams(seen_level[0].scan, seen_level[0].laser_mount);
+  const std::vector<core::Beam> beams_upside_down =
+      core::ScanToBeams(seen_upside_down[0].scan, seen_upside_down[0].laser_mount);
+  ASSERT_EQ(beams_level.size(), 11u);
+  for (std::size_t i = 0; i < 11; ++i) {
+    EXPECT_NEAR((beams_upside_down[i].end - beams_level[10 - i].end).norm(), 0.0, 1e-6) << "beam " << i;
+  }
+  EXPECT_EQ(ReadAll(slight, &c).size(), 3u);
+  EXPECT_TRUE(ReadAll(tilted, &d).empty());
+  EXPECT_EQ(d.counts().dropped, (std::map<std::string, std::size_t>{{"laser_plane_tilted", 3}}));
 }
 
 }  // namespace

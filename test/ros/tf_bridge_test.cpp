@@ -2,6 +2,7 @@
 
 #include "sar_slam/ros/msg_conversion.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -94,6 +95,41 @@ TEST_F(TfBridgeTest, ComposesStaticTransforms) {
   EXPECT_NEAR(laser.pose->y, expected.y, 1e-14);
   EXPECT_NEAR(laser.pose->theta, expected.theta, 1e-14);
   EXPECT_EQ(laser.transform_stamp, ros::Time(15u, 0u));
+}
+
+// The tilt of the source's z axis: 0 level, pi upside down; the planar heading is that of its x
+// axis either way (yaw 0.7, then rolled by pi about that x axis: still heading 0.7).
+TEST_F(TfBridgeTest, ReportsHowFarTheSourceIsTiltedAndClassifiesLaserPlanes) {
+  const auto add = [this](const std::string& child, double yaw, double roll) {
+    geometry_msgs::TransformStamped t;
+    t.header.frame_id = "base_link";
+    t.child_frame_id = child;
+    t.transform.translation.x = 0.2;
+    const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
+    t.transform.rotation.w = q.w();
+    ASSERT_TRUE(buffer_.setTransform(t, "test", true));
+  };
+  add("laser_up", 0.7, 0.0);
+  add("laser_down", 0.7, M_PI);
+  add("laser_tilted", 0.7, 0.3);
+  const Pose2DLookup up = bridge_.LookupPose2D("base_link", "laser_up", ros::Time(0));
+  const Pose2DLookup down = bridge_.LookupPose2D("base_link", "laser_down", ros::Time(0));
+  const Pose2DLookup tilted = bridge_.LookupPose2D("base_link", "laser_tilted", ros::Time(0));
+  ASSERT_TRUE(up.ok() && down.ok() && tilted.ok());
+  EXPECT_NEAR(up.tilt, 0.0, 1e-7);
+  EXPECT_NEAR(down.tilt, M_PI, 1e-7);
+  EXPECT_NEAR(tilted.tilt, 0.3, 1e-9);
+  EXPECT_NEAR(down.pose->theta, 0.7, 1e-12);
+  EXPECT_EQ(ClassifyLaserPlane(up.tilt), LaserPlane::kLevel);
+  EXPECT_EQ(ClassifyLaserPlane(down.tilt), LaserPlane::kUpsideDown);
+  EXPECT_EQ(ClassifyLaserPlane(tilted.tilt), LaserPlane::kTilted);
+  EXPECT_EQ(ClassifyLaserPlane(kMaxLaserTiltRadians), LaserPlane::kLevel);
+  EXPECT_EQ(ClassifyLaserPlane(kMaxLaserTiltRadians + 1e-9), LaserPlane::kTilted);
+  EXPECT_EQ(ClassifyLaserPlane(M_PI - kMaxLaserTiltRadians), LaserPlane::kUpsideDown);
 }
 
 TEST_F(TfBridgeTest, UnknownFrameIsNamed) {

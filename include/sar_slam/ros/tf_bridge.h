@@ -19,6 +19,7 @@
 #include <tf2_ros/buffer.h>
 
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -53,9 +54,25 @@ struct Pose2DLookup {
   /// Stamp of the transform used: the requested stamp when interpolated, the newest stamp when it
   /// lagged within max_age, zero for a chain of static transforms.
   ros::Time transform_stamp;
+  /// Angle (rad, [0, pi]) between the source frame's z axis and the target frame's: 0 when the
+  /// source lies level in the target, pi when it is upside down. The planar pose keeps the heading
+  /// of the source's x axis either way.
+  double tilt = 0.0;
 
   bool ok() const { return pose.has_value(); }
 };
+
+/// How far a laser's scan plane may be tilted from base_link's (either way up) and still be mapped
+/// as a plane: 5 deg makes a 5 m range 2 cm too long in the plane (slam_gmapping allows about 2.6).
+constexpr double kMaxLaserTiltRadians = 5.0 * M_PI / 180.0;
+
+/// What a laser's mount says about its scans (the tilt of a base_frame -> laser frame lookup).
+enum class LaserPlane : std::uint8_t {
+  kLevel,       ///< within kMaxLaserTiltRadians of level: the scans as they are
+  kUpsideDown,  ///< within it of upside down: the beams sweep the other way (core::MirrorBeamAngles)
+  kTilted,      ///< neither: not a planar laser for 2-D mapping; its scans are refused
+};
+LaserPlane ClassifyLaserPlane(double tilt);
 
 /// Lookup counts since construction (or the last ResetCounts), for diagnostics.
 struct TfLookupCounts {

@@ -21,6 +21,11 @@ BeamCounts& BeamCounts::operator+=(const BeamCounts& other) {
   return *this;
 }
 
+void MirrorBeamAngles(LaserScan* scan) {
+  scan->angle_min = -scan->angle_min;
+  scan->angle_increment = -scan->angle_increment;
+}
+
 BeamCounts CountBeams(const LaserScan& scan) {
   BeamCounts counts;
   for (const float range : scan.ranges) {

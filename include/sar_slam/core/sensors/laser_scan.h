@@ -50,6 +50,11 @@ struct BeamCounts {
   BeamCounts& operator+=(const BeamCounts& other);
 };
 
+/// The scan of a laser mounted upside down, as seen from above: beam i points at -BeamAngle(i)
+/// (angle_min and angle_increment negated), which with the mount's heading (that of the laser's
+/// x axis) puts every beam where it went.
+void MirrorBeamAngles(LaserScan* scan);
+
 /// The kinds of `scan`'s beams (ClassifyRange), counted.
 BeamCounts CountBeams(const LaserScan& scan);
 
