@@ -166,10 +166,12 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   input.scan = FromRosScan(*msg);
   core::ScanVerdict verdict;
   std::size_t first_beam_count = 0;
+  double last_used_stamp = 0.0;
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     verdict = gate_.Check(input.scan);
     first_beam_count = gate_.beam_count();
+    last_used_stamp = gate_.last_stamp();
   }
   if (verdict != core::ScanVerdict::kAccepted) {
     std::ostringstream detail;
@@ -177,6 +179,10 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     if (verdict == core::ScanVerdict::kInvalidHeader) detail << ": " << core::ValidateScan(input.scan);
     if (verdict == core::ScanVerdict::kBeamCountChanged) detail << " (the first scan had " << first_beam_count << ")";
     if (verdict == core::ScanVerdict::kNoUsableBeams) detail << ", every range NaN, -inf or below range_min";
+    if (verdict == core::ScanVerdict::kStampNotIncreasing) {
+      detail << ", not newer than the last scan used (" << ToRosTime(last_used_stamp)
+             << "); if a replay was started again, call ~reset to map it anew (~save_state first keeps the map)";
+    }
     Drop(core::ToString(verdict), detail.str());
     return;
   }

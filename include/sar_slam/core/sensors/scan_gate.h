@@ -38,6 +38,8 @@ class ScanGate {
   void Reset() { *this = ScanGate(); }
 
   std::size_t beam_count() const { return beam_count_; }
+  /// The stamp last marked used; 0 before the first.
+  double last_stamp() const { return last_stamp_; }
 
  private:
   std::size_t beam_count_ = 0;
