@@ -414,15 +414,21 @@ bool DpSlamNode::DynamicMap(nav_msgs::GetMap::Request& /*request*/, nav_msgs::Ge
   return true;
 }
 
-bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigger::Response& response) {
-  std::lock_guard<std::mutex> filter_lock(filter_mutex_);
+void DpSlamNode::DiscardPending(const std::string& service) {
   std::size_t discarded = 0;
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
     discarded = pending_.size();
     pending_.clear();
   }
-  for (std::size_t i = 0; i < discarded; ++i) Drop("reset", "a scan waiting for the filter was discarded by ~reset");
+  for (std::size_t i = 0; i < discarded; ++i) {
+    Drop(service, "a scan waiting for the filter was discarded by ~" + service + ": it belongs to the map given up");
+  }
+}
+
+bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigger::Response& response) {
+  std::lock_guard<std::mutex> filter_lock(filter_mutex_);
+  DiscardPending("reset");
   filter_ = std::make_unique<core::DpSlamFilter>(options_.dpslam, options_.seed);
   RestartSubmaps(0);
   continue_odometry_ = false;
@@ -445,6 +451,11 @@ bool DpSlamNode::Reset(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigge
 
 bool DpSlamNode::SaveState(SaveFile::Request& request, SaveFile::Response& response) {
   std::lock_guard<std::mutex> lock(filter_mutex_);
+  if (request.path.empty()) {
+    response.success = false;
+    response.message = "path is empty: give the state file's name, e.g. /tmp/office.state";
+    return true;
+  }
   // A regular file is written beside the target and renamed over it once complete, so a failed
   // write (a full disk) leaves the last good state in place. Anything else (a FIFO, a device) is
   // written directly.
@@ -479,6 +490,7 @@ bool DpSlamNode::LoadState(SaveFile::Request& request, SaveFile::Response& respo
     return true;
   }
   // The loaded run's sub-maps were cut (and published) by the run that saved it: cut anew from here.
+  DiscardPending("load_state");
   RestartSubmaps(filter_->scans_processed());
   continue_odometry_ = true;
   last_map_stamp_.reset();

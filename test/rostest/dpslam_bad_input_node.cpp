@@ -231,6 +231,9 @@ TEST(DpSlamBadInput, SaveStateAndLoadStateRoundTripAndBadFilesAreRefused) {
   EXPECT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b) << "the state saved after loading differs from the one loaded";
   EXPECT_FALSE(CallWithPath("/dpslam/save_state", "/proc/no_such_dir/x.state").success);
+  const SaveFile::Response unnamed = CallWithPath("/dpslam/save_state", "");
+  EXPECT_FALSE(unnamed.success);
+  EXPECT_NE(unnamed.message.find("path is empty"), std::string::npos) << unnamed.message;
   fs::remove_all(dir);
 }
 

@@ -67,7 +67,8 @@ struct DpSlamNodeStats {
   std::uint64_t submaps = 0;       ///< /dpslam/submap publications
   core::BeamCounts beams;          ///< the beams of the scans handed to the filter, by kind (REP-117)
   /// Drops by reason: a ScanVerdict name, "tf_<MessageFilter reason>", "no_odometry_at_stamp: ...",
-  /// "no_laser_mount_transform: ...", "busy" (replaced in the slot), "reset" (waiting at ~reset).
+  /// "no_laser_mount_transform: ...", "laser_plane_tilted", "busy" (replaced in the slot), "reset"
+  /// and "load_state" (waiting when the service gave the map up).
   std::map<std::string, std::uint64_t> dropped;
   double last_processing_seconds = 0.0;
   double max_processing_seconds = 0.0;
@@ -116,6 +117,8 @@ class DpSlamNode {
   // ids go on from the old one's, and frozen sub-maps of the map given up are not published.
   // Called with filter_mutex_ held.
   void RestartSubmaps(std::size_t first_scan);
+  // Drops the scans waiting for the worker, counted under the service's name (reset, load_state).
+  void DiscardPending(const std::string& service);
   void PublishMapToOdom(const ros::TimerEvent& event);
   bool SaveMap(SaveFile::Request& request, SaveFile::Response& response);
   bool DynamicMap(nav_msgs::GetMap::Request& request, nav_msgs::GetMap::Response& response);
