@@ -30,6 +30,20 @@ geometry_msgs::TransformStamped Tf(double stamp, const std::string& parent, cons
   return t;
 }
 
+// Beams from -1 to 1 rad, 0.2 rad apart, in base_laser.
+sensor_msgs::LaserScan ElevenBeamScan(double stamp, const std::vector<float>& ranges) {
+  sensor_msgs::LaserScan scan;
+  scan.header.stamp = ros::Time(stamp);
+  scan.header.frame_id = "base_laser";
+  scan.angle_min = -1.0f;
+  scan.angle_increment = 0.2f;
+  scan.angle_max = 1.0f;
+  scan.range_min = 0.1f;
+  scan.range_max = 5.0f;
+  scan.ranges = ranges;
+  return scan;
+}
+
 class BagScanReaderTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -47,15 +61,7 @@ class BagScanReaderTest : public ::testing::Test {
       bag.write("/tf", ros::Time(1.0 + 0.5 * i), tf);
     }
     for (int i = 0; i < 6; ++i) {  // scans at 1.25, 2.0, 2.75, ... s
-      sensor_msgs::LaserScan scan;
-      scan.header.stamp = ros::Time(1.25 + 0.75 * i);
-      scan.header.frame_id = "base_laser";
-      scan.angle_min = -1.0f;
-      scan.angle_increment = 0.2f;
-      scan.angle_max = 1.0f;
-      scan.range_min = 0.1f;
-      scan.range_max = 5.0f;
-      scan.ranges.assign(11, 2.0f);
+      const sensor_msgs::LaserScan scan = ElevenBeamScan(1.25 + 0.75 * i, std::vector<float>(11, 2.0f));
       bag.write("/scan", scan.header.stamp, scan);
     }
   }
@@ -133,15 +139,7 @@ void WriteRolledLaserBag(const std::string& path, double roll, const std::vector
     bag.write("/tf", ros::Time(1.0 + 0.5 * i), tf);
   }
   for (int i = 0; i < 3; ++i) {
-    sensor_msgs::LaserScan scan;
-    scan.header.stamp = ros::Time(1.25 + 0.5 * i);
-    scan.header.frame_id = "base_laser";
-    scan.angle_min = -1.0f;
-    scan.angle_increment = 0.2f;
-    scan.angle_max = 1.0f;
-    scan.range_min = 0.1f;
-    scan.range_max = 5.0f;
-    scan.ranges = ranges;
+    const sensor_msgs::LaserScan scan = ElevenBeamScan(1.25 + 0.5 * i, ranges);
     bag.write("/scan", scan.header.stamp, scan);
   }
 }
