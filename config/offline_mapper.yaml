@@ -208,6 +208,10 @@ hierarchical:
   # at 0.85-1.55 m with 20 particles (BENCHMARKS.md, "the drift climb").
   match_drift: true
   match_beam_stride: 2
+  # Each segment's low-level filter goes on with the last one's estimates of the motion prior's
+  # floor and the odometry's scale (the dpslam section's prior_floor_adaptive and odometry_scale).
+  # false: each starts afresh, its floor at the ceiling for its first 20 scans, most of a segment.
+  carry_estimates: true
   # Standard deviation of a segment's end-point drift (x, y each; heading), proportional to the
   # segment's path length L (m) and rotation R (rad): trans_per_metre L + trans_per_rad R (m),
   # rot_per_metre L + rot_per_rad R (rad). Spread linearly along the segment. Half of what the

@@ -131,6 +131,30 @@ TEST(DpSlamFilter, TheFloorEstimatedFromTheDataSuitsAFastLaser) {
   EXPECT_LT(estimated_ate, 0.6 * fixed_ate);
 }
 
+// A filter that goes on from another's last scan (the hierarchical variant's next segment) takes
+// over what that one learned of the floor: a fresh one holds it at the ceiling for its first
+// PriorFloorEstimate::kMinCorrections scans.
+TEST(DpSlamFilter, ContinuingTheEstimatesOfAnotherFilterKeepsItsFloor) {
+  const DriveOptions drive;
+  const std::vector<DriveFrame> frames = OfficeLoopFrames(drive, 120);
+  DpSlamOptions options;
+  options.particles = 4;
+  DpSlamFilter first(options, 3);
+  for (std::size_t i = 0; i < 100; ++i) first.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+  const PriorFloor learned = first.prior_floor();
+  ASSERT_LT(learned.linear, 0.5 * options.matcher.prior_floor_linear) << "the drive's clean odometry lowers it";
+  DpSlamFilter fresh(options, 4), continued(options, 4);
+  continued.ContinueEstimatesOf(first);
+  for (std::size_t i = 99; i < 110; ++i) {  // 11 scans: fewer than kMinCorrections
+    const Pose2D odom = Between(frames[99].odom, frames[i].odom);
+    fresh.AddScan(frames[i].scan, odom, drive.laser_mount);
+    continued.AddScan(frames[i].scan, odom, drive.laser_mount);
+  }
+  EXPECT_EQ(fresh.prior_floor().linear, options.matcher.prior_floor_linear);
+  EXPECT_LT(continued.prior_floor().linear, 0.5 * options.matcher.prior_floor_linear);
+  EXPECT_NEAR(continued.prior_floor().linear, learned.linear, 0.5 * learned.linear);
+}
+
 // Noisy odometry (2 cm and 0.6 deg a 5 cm step at random) for 100 frames of the demo drive, then
 // the robot stands still for 300 scans. The floor estimated while driving must survive the stop:
 // the scans of a robot that does not move match with no correction at all, and counted they

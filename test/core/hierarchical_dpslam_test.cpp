@@ -79,8 +79,9 @@ HierarchicalDpSlamOptions SmallHierarchy() {
   return options;
 }
 
-// Measured (seed 42): odometry 0.450 m, hierarchical 0.026 m in 9 segments (0.040 m with the blind
-// drift samples and weights of before 2026-12-24; the flat filter with 8 particles: 0.017 m). The
+// Measured (seed 42): odometry 0.450 m, hierarchical 0.028 m in 9 segments (0.026 m with each
+// segment's estimates started afresh, 0.040 m with the blind drift samples and weights of before
+// 2026-12-24; the flat filter with 8 particles: 0.017 m). The
 // bounds leave a factor 2 over the blind figure.
 TEST(HierarchicalDpSlam, CorrectsDriftingOdometryInTheDemoWorld) {
   const DemoDrive demo = DriftingDemoDrive();

@@ -244,6 +244,12 @@ void BasicDpSlamFilter<Grid>::ContinueOdometryFrom(const Pose2D& odom_pose) {
   if (initialized_) last_odom_ = odom_pose;
 }
 
+template <typename Grid>
+void BasicDpSlamFilter<Grid>::ContinueEstimatesOf(const BasicDpSlamFilter& previous) {
+  prior_floor_estimate_ = previous.prior_floor_estimate_;
+  odometry_scale_ = previous.odometry_scale_;
+}
+
 template class BasicDpSlamFilter<AncestryGrid>;
 
 }  // namespace sar_slam::core

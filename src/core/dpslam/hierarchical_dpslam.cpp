@@ -49,6 +49,8 @@ const OptionSchema<HierarchicalDpSlamOptions>& HierarchicalDpSlamOptions::Schema
                 "climb each particle's drift sample to the top of the segment's posterior in its map")
           .Int("match_beam_stride", &O::match_beam_stride, Range::Closed(1, 100),
                "every n-th beam of each segment scan enters the drift climb")
+          .Bool("carry_estimates", &O::carry_estimates,
+                "each segment's low-level filter starts from the last one's prior floor and odometry scale")
           .Nested("drift", &O::drift);
   return schema;
 }
@@ -126,7 +128,13 @@ int HierarchicalDpSlam::Threads() const {
 
 void HierarchicalDpSlam::StartSegment(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount) {
   // Each segment's filter has its own seed, drawn from this filter's engine: deterministic per seed.
-  low_ = std::make_unique<DpSlamFilter>(low_options_, rng_());
+  // It goes on with the last segment's estimates of the motion prior's floor and the odometry's
+  // scale: a fresh estimate holds the floor at its ceiling for its first PriorFloorEstimate::
+  // kMinCorrections scans, most of a segment, and on clean odometry that ceiling is ten times the
+  // floor the data give (BENCHMARKS.md, "The low level's estimates carried over").
+  auto next = std::make_unique<DpSlamFilter>(low_options_, rng_());
+  if (low_ && options_.carry_estimates) next->ContinueEstimatesOf(*low_);
+  low_ = std::move(next);
   low_->AddScan(scan, Pose2D::Identity(), mount);
   segment_.clear();
   segment_.push_back({scan, mount});

@@ -200,6 +200,11 @@ class BasicDpSlamFilter {
   /// one continues exactly as the uninterrupted run (only steps enter the filter). No effect
   /// before the first scan.
   void ContinueOdometryFrom(const Pose2D& odom_pose);
+  /// Takes over `previous`'s running estimates of the data, the motion prior's floor (its window of
+  /// corrections) and the odometry's scale, so a filter that goes on from another's last scan (the
+  /// hierarchical variant's next segment) starts from what that one learned, not from the floor's
+  /// ceiling and a scale of 1.
+  void ContinueEstimatesOf(const BasicDpSlamFilter& previous);
 
   /// How many scans have been processed.
   std::size_t scans_processed() const { return scans_processed_; }

@@ -2,9 +2,10 @@
 // Filters for Dense Maps", NIPS 2005): two particle filters stacked.
 //
 // Low level: a fresh DP-SLAM filter (dpslam_filter.h, N_low particles) runs over each trajectory
-// segment of K scans or D metres of odometry, starting at the segment's start pose with an empty map.
-// Over so short a stretch it is accurate, but what is left of its error, the segment's drift,
-// accumulates from segment to segment.
+// segment of K scans or D metres of odometry, starting at the segment's start pose with an empty map
+// (and, with `carry_estimates`, with the last segment's estimates of the motion prior's floor and
+// the odometry's scale). Over so short a stretch it is accurate, but what is left of its error, the
+// segment's drift, accumulates from segment to segment.
 //
 // High level: N_high particles, each a chain of segments over its own map in one shared ancestry
 // grid (the same tree and pruning as the low level, one node per high-level particle). When a
@@ -91,6 +92,9 @@ struct HierarchicalDpSlamOptions {
   bool match_drift = true;
   /// Every n-th beam of each segment scan enters that climb.
   int match_beam_stride = 2;
+  /// Each segment's low-level filter starts from the last one's estimates of the motion prior's
+  /// floor and the odometry's scale (DpSlamFilter::ContinueEstimatesOf) instead of afresh.
+  bool carry_estimates = true;
   DriftNoiseOptions drift;
 
   static const OptionSchema<HierarchicalDpSlamOptions>& Schema();
