@@ -2,6 +2,7 @@
 
 #include "sar_slam/core/dpslam/dpslam_filter_impl.h"
 
+#include <omp.h>
 #include <sstream>
 #include <unordered_map>
 
@@ -58,6 +59,8 @@ const OptionSchema<ScanMatcherOptions>& ScanMatcherOptions::Schema() {
                 });
   return schema;
 }
+
+int DpSlamOptions::ResolvedThreads() const { return threads > 0 ? threads : omp_get_num_procs(); }
 
 const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
   using O = DpSlamOptions;

@@ -123,7 +123,7 @@ HierarchicalDpSlam::HierarchicalDpSlam(const DpSlamOptions& low, const Hierarchi
       scratch_(static_cast<std::size_t>(Threads())) {}
 
 int HierarchicalDpSlam::Threads() const {
-  return low_options_.threads > 0 ? low_options_.threads : omp_get_num_procs();
+  return low_options_.ResolvedThreads();
 }
 
 void HierarchicalDpSlam::StartSegment(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount) {

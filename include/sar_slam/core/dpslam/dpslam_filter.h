@@ -159,6 +159,8 @@ struct DpSlamOptions {
   Status Validate() const { return Schema().Validate(*this); }
   /// The ranges a scan is used to (max_usable_range, no_return_clear_distance).
   ScanUse Use() const { return {max_usable_range, no_return_clear_distance}; }
+  /// The thread count `threads` asks for: itself, or one per core for 0.
+  int ResolvedThreads() const;
 };
 
 /// One particle as the outside sees it: its pose in the map frame and its normalised weight.

@@ -145,7 +145,7 @@ PriorFloor BasicDpSlamFilter<Grid>::prior_floor() const {
 
 template <typename Grid>
 int BasicDpSlamFilter<Grid>::Threads() const {
-  return options_.threads > 0 ? options_.threads : omp_get_num_procs();
+  return options_.ResolvedThreads();
 }
 
 template <typename Grid>
