@@ -13,7 +13,9 @@
   robot:= loads urdf/ROBOT.urdf into robot_description and starts robot_state_publisher, which
   publishes base_link -> sensors on /tf_static. Leave it at none for bags that carry their own
   base_link -> base_laser (carmen_to_bag writes the log's laser offset there): two publishers of the
-  same frame would fight.
+  same frame would fight. With none, robot_description is urdf/footprint.urdf, a disc on base_link
+  with a wedge pointing forward and no joint, so rviz's RobotModel shows the robot's place without
+  any transform being published.
 -->
 <launch>
   <arg name="bag" doc="(required) absolute path of the bag to replay"/>
@@ -23,7 +25,7 @@
        doc="wall seconds rosbag waits after advertising each topic, so subscribers connect first"/>
   <arg name="play_args" default="" doc="further rosbag play options, e.g. '--wait-for-subscribers'"/>
   <arg name="rviz" default="false" doc="start rviz with config/sar_slam.rviz"/>
-  <arg name="robot" default="none" doc="none, pioneer3dx or crawler: the robot model to publish"/>
+  <arg name="robot" default="none" doc="none (the bag's own tf; rviz draws urdf/footprint.urdf), pioneer3dx or crawler: the robot model to publish"/>
   <arg name="map_yaml" default=""
        doc="a saved map_server yaml to serve on /map (map_publisher_node); empty for none"/>
 
@@ -32,6 +34,8 @@
   <node pkg="rosbag" type="play" name="player" output="screen"
         args="--clock -r $(arg rate) -s $(arg start) -d $(arg delay) $(arg play_args) $(arg bag)"/>
 
+  <param if="$(eval robot == 'none')" name="robot_description"
+         textfile="$(find sar_slam)/urdf/footprint.urdf"/>
   <group unless="$(eval robot == 'none')">
     <param name="robot_description" textfile="$(find sar_slam)/urdf/$(arg robot).urdf"/>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>

@@ -15,6 +15,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace sar_slam::test {
 namespace {
@@ -285,6 +286,24 @@ TEST(CrawlerDescription, LaserIsThirtyFiveCentimetresAboveTheFloor) {
     EXPECT_NEAR(CollisionBounds(*model, track).min.z(), 0.0, kExact) << track;
     EXPECT_NEAR(CollisionBounds(*model, track).Size().x(), 0.6, kExact) << track;
   }
+}
+
+TEST(FootprintDescription, IsOneLinkOnBaseLinkThatPointsForward) {
+  // replay.launch's robot:=none: rviz draws it on the bag's own base_link, and nothing is published
+  // for it, so it must not hold a joint (a joint's frame would need robot_state_publisher).
+  const auto model = LoadRobot("footprint");
+  ASSERT_NE(model, nullptr);
+  EXPECT_EQ(model->getRoot()->name, "base_link");
+  std::vector<urdf::LinkSharedPtr> links;
+  model->getLinks(links);
+  EXPECT_EQ(links.size(), 1u);
+  EXPECT_TRUE(model->joints_.empty());
+  const urdf::LinkConstSharedPtr base = model->getLink("base_link");
+  ASSERT_EQ(base->visual_array.size(), 2u);
+  // The disc lies on base_link's plane; the wedge sits ahead of the centre (+x, REP-103 forward).
+  EXPECT_EQ(base->visual_array[0]->geometry->type, urdf::Geometry::CYLINDER);
+  EXPECT_GT(base->visual_array[1]->origin.position.x, 0.0);
+  EXPECT_NEAR(base->visual_array[1]->origin.position.y, 0.0, kExact);
 }
 
 TEST(RobotDescription, MissingFileIsRejected) {
