@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <map>
 #include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace sar_slam::core {
 namespace {
@@ -390,6 +393,54 @@ TEST(CellIncrementSums, SumsEachCellOnceInFirstTouchOrderInsideAndOutsideTheBox)
 
 // A saved and loaded grid is the same grid: every particle sees the same evidence everywhere, and
 // it goes on identically (the same node ids are handed out next).
+// A saved grid of hand-made nodes, in AncestryGrid::Save's layout: each node's parent, child count
+// and in-use flag (no cells), then the free list, an empty box and no occupied cell.
+struct SavedNode {
+  NodeId parent;
+  std::uint32_t children;
+  bool in_use;
+};
+std::string SavedGrid(const std::vector<SavedNode>& nodes, const std::vector<NodeId>& free) {
+  std::ostringstream file;
+  BinaryWriter out(file);
+  out.Put(0.05);
+  out.Put<std::uint64_t>(nodes.size());
+  for (const SavedNode& n : nodes) {
+    out.Put(n.parent);
+    out.Put(n.children);
+    out.Put<std::uint8_t>(n.in_use ? 1 : 0);
+    out.Put<std::uint64_t>(0);
+  }
+  out.Put<std::uint64_t>(free.size());
+  for (NodeId id : free) out.Put(id);
+  for (int k = 0; k < 4; ++k) out.Put<std::int32_t>(0);
+  out.Put<std::uint64_t>(0);
+  return file.str();
+}
+
+std::string LoadProblem(const std::string& bytes) {
+  std::istringstream file(bytes);
+  BinaryReader in(file);
+  const Result<AncestryGrid> grid = AncestryGrid::Load(in);
+  return grid.ok() ? "" : grid.error();
+}
+
+// Corrupt states the layout alone does not catch: loaded, they would hand out one node id twice,
+// or send a view's walk up the tree round a cycle forever.
+TEST(AncestryGrid, LoadRefusesAFreeListOrATreeThatCannotBe) {
+  ASSERT_EQ(LoadProblem(SavedGrid({{kNoNode, 0, true}, {kNoNode, 0, false}, {kNoNode, 0, false}}, {1, 2})), "");
+  EXPECT_NE(LoadProblem(SavedGrid({{kNoNode, 0, true}, {kNoNode, 0, false}, {kNoNode, 0, false}}, {1, 1}))
+                .find("the free list names node 1 twice"),
+            std::string::npos);
+  EXPECT_NE(LoadProblem(SavedGrid({{kNoNode, 0, true}, {kNoNode, 0, false}, {kNoNode, 0, false}}, {1}))
+                .find("free node 2 is missing from the free list"),
+            std::string::npos);
+  EXPECT_NE(LoadProblem(SavedGrid({{kNoNode, 0, true}, {kNoNode, 0, false}}, {0})).find("which is in use"),
+            std::string::npos);
+  // Nodes 0 and 1 each the other's parent, each counting its one child: consistent counts, no root.
+  EXPECT_NE(LoadProblem(SavedGrid({{1, 1, true}, {0, 1, true}}, {})).find("runs in a cycle"), std::string::npos);
+}
+
 TEST(AncestryGrid, SaveAndLoadKeepTreeGridAndIds) {
   std::mt19937 prng(7);
   AncestryGrid grid(0.05);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 namespace sar_slam::core {
@@ -252,6 +254,43 @@ TEST(DpSlamFilter, SameSeedSameTrajectory) {
   }
 }
 
+// After a resampling every weight is equal; the best particle must still be the heaviest one of
+// the step (a copy of it), not the first one drawn. Two filters of one seed run in lockstep, one
+// never resampling, until the other's first resampling: up to there they are the same filter, so
+// at that step both must name the same best pose. Before BestAfterStep the resampled filter named
+// a copy of its lowest-index parent drawn, a different particle on most resamplings (a review's
+// measurement: 7 of 9, up to 1.8 cm apart).
+TEST(DpSlamFilter, TheBestParticleSurvivesAResampling) {
+  DriveOptions drive;
+  const std::vector<DriveFrame> frames = DriftingOfficeLoop(5, 240, &drive);
+  int differing_from_the_first = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    DpSlamOptions options;
+    options.particles = 12;
+    DpSlamOptions never = options;
+    never.resample_fraction = 0.0;
+    DpSlamFilter resampled(options, seed), kept(never, seed);
+    std::size_t i = 0;
+    for (; i < frames.size() && resampled.resamplings() == 0; i += 3) {
+      resampled.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+      kept.AddScan(frames[i].scan, frames[i].odom, drive.laser_mount);
+    }
+    ASSERT_EQ(resampled.resamplings(), 1u) << "seed " << seed << ": no resampling in the drive";
+    const std::vector<WeightedPose> weighted = kept.Particles();
+    const auto heaviest = std::max_element(weighted.begin(), weighted.end(), [](const WeightedPose& a, const WeightedPose& b) {
+      return a.weight < b.weight;
+    });
+    EXPECT_EQ(kept.BestPose().x, heaviest->pose.x) << "seed " << seed;
+    const Pose2D best = resampled.BestPose();
+    EXPECT_EQ(best.x, kept.BestPose().x) << "seed " << seed << ", scan " << i / 3;
+    EXPECT_EQ(best.y, kept.BestPose().y) << "seed " << seed;
+    EXPECT_EQ(best.theta, kept.BestPose().theta) << "seed " << seed;
+    if (best.x != resampled.Particles().front().pose.x) ++differing_from_the_first;
+  }
+  // The case the old rule got wrong occurs here: the heaviest is not always the first drawn.
+  EXPECT_GT(differing_from_the_first, 0);
+}
+
 // The three proposals: the top of the climb (the default), or a draw around it with the climb
 // started from a motion sample or from the prediction (copies of one particle then share it).
 struct Proposal {
@@ -423,7 +462,11 @@ TEST(DpSlamFilter, BadStateFilesAreRefusedAndLeaveTheFilterUnchanged) {
   expect_refused("", "truncated at format tag");
   expect_refused(std::string(40, 'x'), "implausible format tag count");
   expect_refused(bytes.substr(0, bytes.size() / 2), "truncated");
-  expect_refused(bytes.substr(0, bytes.size() - 1), "truncated at particle trajectory");
+  expect_refused(bytes.substr(0, bytes.size() - 1), "truncated at best particle");
+  std::string best_outside = bytes;
+  const std::uint64_t past_the_particles = 3;  // the best particle's index, the state's last field
+  std::memcpy(&best_outside[bytes.size() - sizeof past_the_particles], &past_the_particles, sizeof past_the_particles);
+  expect_refused(best_outside, "the state's best particle 3 is not one of its 3 particles");
   std::string wrong_tag = bytes;
   wrong_tag[10] = 'X';
   expect_refused(wrong_tag, "not a sar_slam DP-SLAM state file");

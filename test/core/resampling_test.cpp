@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 namespace sar_slam::core {
 namespace {
@@ -59,6 +61,45 @@ TEST(SystematicResample, RoundingShortfallGoesToTheLast) {
   const std::vector<double> w = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0 - 1e-12};
   EXPECT_EQ(SystematicResample(w, rng), (std::vector<std::size_t>{0, 1, 2}));
   EXPECT_TRUE(SystematicResample({}, rng).empty());
+}
+
+TEST(BestAfterStep, IsTheHeaviestAndAfterAResamplingItsFirstCopy) {
+  const std::vector<double> w = {0.1, 0.5, 0.1, 0.3};
+  EXPECT_EQ(BestAfterStep(w, {}), 1u);
+  EXPECT_EQ(BestAfterStep({0.25, 0.25, 0.25, 0.25}, {}), 0u);  // the first of equals
+  // The parents in increasing order, as SystematicResample returns them: the heaviest parent's
+  // first copy is the third new particle, not the first (a copy of particle 0).
+  EXPECT_EQ(BestAfterStep(w, {0, 1, 1, 3}), 1u);
+  EXPECT_EQ(BestAfterStep(w, {0, 0, 1, 1}), 2u);
+  // Rounding left the heaviest out: the heaviest one drawn.
+  EXPECT_EQ(BestAfterStep(w, {0, 2, 3, 3}), 2u);
+  // Over seeded draws the index is always a copy of the heaviest parent.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> weights(12);
+    double sum = 0.0;
+    for (double& v : weights) sum += v = uniform(rng);
+    for (double& v : weights) v /= sum;
+    const std::vector<std::size_t> parents = SystematicResample(weights, rng);
+    const std::size_t heaviest = BestAfterStep(weights, {});
+    ASSERT_EQ(parents[BestAfterStep(weights, parents)], heaviest) << "trial " << trial;
+  }
+}
+
+TEST(ShiftLogWeights, MakesTheLargestZeroAndNeverNaN) {
+  struct P {
+    double log_weight;
+  };
+  std::vector<P> particles = {{-5.0}, {-2.0}, {-std::numeric_limits<double>::infinity()}};
+  ShiftLogWeights(particles);
+  EXPECT_DOUBLE_EQ(particles[0].log_weight, -3.0);
+  EXPECT_DOUBLE_EQ(particles[1].log_weight, 0.0);
+  EXPECT_EQ(particles[2].log_weight, -std::numeric_limits<double>::infinity());
+  // No finite weight at all: every particle alike, not -inf - (-inf) = NaN.
+  std::vector<P> lost(3, P{-std::numeric_limits<double>::infinity()});
+  ShiftLogWeights(lost);
+  for (const P& p : lost) EXPECT_EQ(p.log_weight, 0.0);
 }
 
 }  // namespace

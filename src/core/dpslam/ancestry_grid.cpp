@@ -481,12 +481,6 @@ Result<AncestryGrid> AncestryGrid::Load(BinaryReader& in) {
     grid.entries_ += entries.size();
   }
   if (in.failed()) return in.status();
-  for (NodeId id : grid.free_) {
-    if (id >= grid.nodes_.size() || grid.nodes_[id].in_use) return Status::Error("the free list names a node in use");
-  }
-  for (const Node& n : grid.nodes_) {
-    if (n.in_use && n.parent != kNoNode && !grid.IsNode(n.parent)) return Status::Error("a node's parent is not a node");
-  }
   const std::string problem = grid.CheckInvariants();
   if (!problem.empty()) return Status::Error("inconsistent grid: " + problem);
   return grid;
@@ -540,6 +534,24 @@ std::string AncestryGrid::CheckInvariants() const {
       }
     }
     counted += node.CellCount();
+  }
+  // The free list names every free node once, and only those.
+  std::vector<bool> listed(nodes_.size(), false);
+  for (NodeId id : free_) {
+    if (id >= nodes_.size() || nodes_[id].in_use) return "the free list names node " + std::to_string(id) + ", which is in use";
+    if (listed[id]) return "the free list names node " + std::to_string(id) + " twice";
+    listed[id] = true;
+  }
+  for (NodeId n = 0; n < nodes_.size(); ++n) {
+    if (!nodes_[n].in_use && !listed[n]) return "free node " + std::to_string(n) + " is missing from the free list";
+  }
+  // Every lineage ends at a root: a parent cycle would make a view's walk up the tree endless.
+  for (NodeId n = 0; n < nodes_.size(); ++n) {
+    if (!nodes_[n].in_use) continue;
+    std::size_t steps = 0;
+    for (NodeId p = nodes_[n].parent; p != kNoNode && IsNode(p); p = nodes_[p].parent) {
+      if (++steps > nodes_.size()) return "node " + std::to_string(n) + "'s ancestry runs in a cycle";
+    }
   }
   for (NodeId n = 0; n < nodes_.size(); ++n) {
     if (nodes_[n].in_use && children[n] != nodes_[n].children) {

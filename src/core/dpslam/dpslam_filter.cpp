@@ -3,6 +3,8 @@
 #include "sar_slam/core/dpslam/dpslam_filter_impl.h"
 
 #include <omp.h>
+
+#include <algorithm>
 #include <sstream>
 #include <unordered_map>
 
@@ -66,7 +68,10 @@ const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
   using O = DpSlamOptions;
   static const OptionSchema<O> schema =
       OptionSchema<O>()
-          .Int("particles", &O::particles, Range::Closed(1, 100000), "number of particles")
+          // At most 5000: beyond a few thousand the ancestry tree's pruning and the insertions'
+          // views cost the square of the count (a review measured a prune of 16 000 one-child
+          // merges at 0.87 s); the scan-matched proposal needs tens.
+          .Int("particles", &O::particles, Range::Closed(1, 5000), "number of particles")
           .Double("resolution", &O::resolution, Range::OpenClosed(0.0, 1.0), "grid cell size, m")
           .Double("resample_fraction", &O::resample_fraction, Range::Closed(0.0, 1.0),
                   "resample when the effective sample size falls below this fraction of the particles")
@@ -92,7 +97,7 @@ const OptionSchema<DpSlamOptions>& DpSlamOptions::Schema() {
 namespace {
 
 // The first bytes of a state file; the version changes whenever the layout does.
-constexpr char kStateTag[] = "sar_slam dpslam state v3";
+constexpr char kStateTag[] = "sar_slam dpslam state v4";
 
 void PutPose(BinaryWriter& out, const Pose2D& p) {
   out.Put(p.x);
@@ -157,6 +162,7 @@ Status BasicDpSlamFilter<Grid>::SaveState(std::ostream& stream) const {
     out.Put(p.log_weight);
     out.Put<std::int64_t>(p.trajectory ? static_cast<std::int64_t>(index.at(p.trajectory.get())) : -1);
   }
+  out.Put<std::uint64_t>(best_);
   if (!out.ok()) return Status::Error("could not write the DP-SLAM state (disk full or stream closed)");
   return Status::Ok();
 }
@@ -188,7 +194,7 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   const auto resamplings = in.Get<std::uint64_t>("resamplings");
   const auto scans = in.Get<std::uint64_t>("scans processed");
   const auto ess = in.Get<double>("effective sample size");
-  LocalScanMatcher local_matcher(options_.local_matcher);
+  LocalScanMatcher local_matcher(options_.local_matcher, Threads());
   if (in.failed()) return in.status();
   if (Status s = local_matcher.Load(in); !s.ok()) return s;
   PriorFloorEstimate prior_floor_estimate(static_cast<std::size_t>(options_.matcher.prior_floor_window));
@@ -220,9 +226,20 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
       return Status::Error("a particle's node is not a leaf of the ancestry tree");
     }
   }
+  std::vector<NodeId> nodes;
+  for (const Particle& p : loaded) nodes.push_back(p.node);
+  std::sort(nodes.begin(), nodes.end());
+  if (std::adjacent_find(nodes.begin(), nodes.end()) != nodes.end()) {
+    return Status::Error("two particles of the state share one node of the ancestry tree");
+  }
+  const auto best = in.Get<std::uint64_t>("best particle");
   if (in.failed()) return in.status();
   if (initialized && static_cast<int>(loaded.size()) != options_.particles) {
     return Status::Error("the state lists " + std::to_string(loaded.size()) + " particles");
+  }
+  if (best >= std::max<std::size_t>(loaded.size(), 1)) {
+    return Status::Error("the state's best particle " + std::to_string(best) + " is not one of its " +
+                         std::to_string(loaded.size()) + " particles");
   }
   rng_ = rng;
   initialized_ = initialized;
@@ -239,6 +256,7 @@ Status BasicDpSlamFilter<Grid>::LoadState(std::istream& stream) {
   odometry_scale_ = std::move(odometry_scale);
   grid_ = std::move(grid).value();
   particles_ = std::move(loaded);
+  best_ = static_cast<std::size_t>(best);
   return Status::Ok();
 }
 

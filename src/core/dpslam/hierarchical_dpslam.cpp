@@ -36,9 +36,9 @@ const OptionSchema<HierarchicalDpSlamOptions>& HierarchicalDpSlamOptions::Schema
           .Int("segment_scans", &O::segment_scans, Range::Closed(1, 100000), "a segment ends after this many scans")
           .Double("segment_distance", &O::segment_distance, Range::AtLeast(0.0),
                   "... or after this much odometry path, m (0 = scans only)")
-          .Int("low_particles", &O::low_particles, Range::Closed(0, 100000),
+          .Int("low_particles", &O::low_particles, Range::Closed(0, 5000),
                "particles of each segment's low-level filter; 0 = dpslam/particles")
-          .Int("high_particles", &O::high_particles, Range::Closed(1, 100000), "number of high-level particles")
+          .Int("high_particles", &O::high_particles, Range::Closed(1, 5000), "number of high-level particles")
           .Double("resample_fraction", &O::resample_fraction, Range::Closed(0.0, 1.0),
                   "resample the high level when its effective sample size falls below this fraction")
           .Int("weight_beam_stride", &O::weight_beam_stride, Range::Closed(1, 100),
@@ -156,7 +156,7 @@ void HierarchicalDpSlam::AddScan(const LaserScan& scan, const Pose2D& odom_pose,
     auto link = std::make_shared<const SegmentLink>(SegmentLink{{StampedPose2D(scan.stamp, odom_pose)}, nullptr});
     std::vector<NodeId> nodes;
     for (int i = 0; i < options_.high_particles; ++i) {
-      particles_.push_back({grid_.AddChild(root), odom_pose, 0.0, 0.0, link});
+      particles_.push_back({grid_.AddChild(root), odom_pose, 0.0, link});
       nodes.push_back(particles_.back().node);
     }
     nodes = grid_.Prune(nodes);
@@ -276,27 +276,27 @@ void HierarchicalDpSlam::CloseSegment() {
   for (std::size_t k = 0; k < particles_.size(); ++k) {
     Particle& p = particles_[k];
     p.log_weight += log_likelihoods[k];
-    p.last_log_likelihood = log_likelihoods[k];
     log_weights.push_back(p.log_weight);
   }
   const std::vector<double> weights = NormalizeLogWeights(log_weights);
   last_ess_ = EffectiveSampleSize(weights);
+  std::vector<std::size_t> parents;
   if (last_ess_ < options_.resample_fraction * static_cast<double>(particles_.size())) {
+    parents = SystematicResample(weights, rng_);
     std::vector<Particle> drawn;
     std::vector<std::vector<Pose2D>> drawn_poses;
-    for (std::size_t parent : SystematicResample(weights, rng_)) {
+    for (std::size_t parent : parents) {
       const Particle& p = particles_[parent];
-      drawn.push_back({grid_.AddChild(p.node), p.pose, 0.0, p.last_log_likelihood, p.chain});
+      drawn.push_back({grid_.AddChild(p.node), p.pose, 0.0, p.chain});
       drawn_poses.push_back(poses[parent]);
     }
     particles_.swap(drawn);
     poses.swap(drawn_poses);
     ++resamplings_;
   } else {
-    // Keep the weights bounded: only their differences matter.
-    const double max = *std::max_element(log_weights.begin(), log_weights.end());
-    for (Particle& p : particles_) p.log_weight -= max;
+    ShiftLogWeights(particles_);
   }
+  best_ = BestAfterStep(weights, parents);
 
   std::vector<NodeId> nodes;
   for (std::size_t k = 0; k < particles_.size(); ++k) {
@@ -317,18 +317,6 @@ void HierarchicalDpSlam::CloseSegment() {
   nodes = grid_.Prune(nodes);
   for (std::size_t k = 0; k < particles_.size(); ++k) particles_[k].node = nodes[k];
   ++segments_;
-}
-
-std::size_t HierarchicalDpSlam::Best() const {
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < particles_.size(); ++i) {
-    const Particle& a = particles_[i];
-    const Particle& b = particles_[best];
-    if (a.log_weight > b.log_weight || (a.log_weight == b.log_weight && a.last_log_likelihood > b.last_log_likelihood)) {
-      best = i;
-    }
-  }
-  return best;
 }
 
 std::vector<Pose2D> HierarchicalDpSlam::OpenSegmentPoses() const {

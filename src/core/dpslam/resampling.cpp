@@ -50,4 +50,13 @@ std::vector<std::size_t> SystematicResample(const std::vector<double>& weights, 
   return parents;
 }
 
+std::size_t BestAfterStep(const std::vector<double>& weights, const std::vector<std::size_t>& parents) {
+  if (parents.empty()) return static_cast<std::size_t>(std::max_element(weights.begin(), weights.end()) - weights.begin());
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < parents.size(); ++k) {
+    if (weights[parents[k]] > weights[parents[best]]) best = k;
+  }
+  return best;
+}
+
 }  // namespace sar_slam::core

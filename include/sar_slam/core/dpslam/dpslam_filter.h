@@ -27,6 +27,7 @@
 #pragma once
 
 #include "sar_slam/core/common/params.h"
+#include "sar_slam/core/common/shared_chain.h"
 #include "sar_slam/core/dpslam/ancestry_grid.h"
 #include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/endpoint_field.h"
@@ -178,6 +179,8 @@ class BasicDpSlamFilter {
   /// Processes one scan taken at `odom_pose` (odom -> base_link) with the laser at `mount`.
   void AddScan(const LaserScan& scan, const Pose2D& odom_pose, const Pose2D& mount);
 
+  /// The best particle is the heaviest after the last scan's weighting; when that scan resampled,
+  /// a copy of the heaviest parent (BestAfterStep).
   /// The trajectory of the current best particle, one pose per scan processed.
   Trajectory2D BestTrajectory() const;
   /// The map of the current best particle.
@@ -235,7 +238,8 @@ class BasicDpSlamFilter {
   // A persistent list of poses, shared between particles that descend from one another.
   struct PoseLink {
     StampedPose2D pose;
-    std::shared_ptr<const PoseLink> previous;
+    mutable std::shared_ptr<const PoseLink> previous;  // mutable for ReleaseChain alone
+    ~PoseLink() { ReleaseChain(previous); }
   };
   struct Particle {
     NodeId node = kNoNode;
@@ -296,7 +300,7 @@ class BasicDpSlamFilter {
   ScanUse Use() const { return options_.Use(); }
   int Threads() const;
   Scratch& ThreadScratch() const;
-  std::size_t Best() const;
+  std::size_t Best() const { return best_; }
 
   DpSlamOptions options_;
   OdometryMotionModel motion_;
@@ -309,6 +313,9 @@ class BasicDpSlamFilter {
   Grid grid_;
   mutable std::vector<Scratch> scratch_;  // one per thread
   std::vector<Particle> particles_;
+  // The particle the estimate is read from (BestAfterStep): after a resampling every weight is
+  // equal, so the weights alone no longer say which one it is.
+  std::size_t best_ = 0;
   bool initialized_ = false;
   Pose2D last_odom_;
   std::size_t resamplings_ = 0;

@@ -287,19 +287,20 @@ void BasicDpSlamFilter<Grid>::AddScan(const LaserScan& scan, const Pose2D& odom_
   for (const Particle& p : particles_) log_weights.push_back(p.log_weight);
   const std::vector<double> weights = NormalizeLogWeights(log_weights);
   last_ess_ = EffectiveSampleSize(weights);
+  std::vector<std::size_t> parents;
   if (last_ess_ < options_.resample_fraction * static_cast<double>(particles_.size())) {
+    parents = SystematicResample(weights, rng_);
     std::vector<Particle> drawn;
-    for (std::size_t parent : SystematicResample(weights, rng_)) {
+    for (std::size_t parent : parents) {
       const Particle& p = particles_[parent];
       drawn.push_back({grid_.AddChild(p.node), p.pose, 0.0, p.trajectory});
     }
     particles_.swap(drawn);
     ++resamplings_;
   } else {
-    // Keep the weights bounded: only their differences matter.
-    const double max = *std::max_element(log_weights.begin(), log_weights.end());
-    for (Particle& p : particles_) p.log_weight -= max;
+    ShiftLogWeights(particles_);
   }
+  best_ = BestAfterStep(weights, parents);
   // 5. The tree is pruned to the particles' ancestries before the scan goes in: a lineage left with
   //    one child is merged with it while the child is still empty, so the scan updates the lineage's
   //    own entries in place instead of adding a copy of each one to the child and merging it back.
@@ -375,15 +376,6 @@ std::vector<std::size_t> BasicDpSlamFilter<Grid>::CopyGroups() const {
     }
   }
   return first;
-}
-
-template <typename Grid>
-std::size_t BasicDpSlamFilter<Grid>::Best() const {
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < particles_.size(); ++i) {
-    if (particles_[i].log_weight > particles_[best].log_weight) best = i;
-  }
-  return best;
 }
 
 template <typename Grid>

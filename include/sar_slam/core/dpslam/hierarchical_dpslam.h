@@ -33,6 +33,7 @@
 #pragma once
 
 #include "sar_slam/core/common/params.h"
+#include "sar_slam/core/common/shared_chain.h"
 #include "sar_slam/core/dpslam/ancestry_grid.h"
 #include "sar_slam/core/dpslam/cell_table.h"
 #include "sar_slam/core/dpslam/dpslam_filter.h"
@@ -148,13 +149,13 @@ class HierarchicalDpSlam {
   // A persistent list of segments, shared between high-level particles that descend from one another.
   struct SegmentLink {
     Trajectory2D poses;
-    std::shared_ptr<const SegmentLink> previous;
+    mutable std::shared_ptr<const SegmentLink> previous;  // mutable for ReleaseChain alone
+    ~SegmentLink() { ReleaseChain(previous); }
   };
   struct Particle {
     NodeId node = kNoNode;
     Pose2D pose;  // where the particle's chain ends: the current segment's start
     double log_weight = 0.0;
-    double last_log_likelihood = 0.0;  // of the last segment: breaks ties between equal weights
     std::shared_ptr<const SegmentLink> chain;
   };
   struct SegmentScan {
@@ -177,7 +178,7 @@ class HierarchicalDpSlam {
                     const Eigen::Vector2d& sigma, const std::vector<std::vector<Eigen::Vector2d>>& points,
                     const Pose2D& start) const;
   int Threads() const;
-  std::size_t Best() const;
+  std::size_t Best() const { return best_; }
   // The current segment's low-level best poses after its first (shared) one, relative to its start.
   std::vector<Pose2D> OpenSegmentPoses() const;
 
@@ -188,6 +189,7 @@ class HierarchicalDpSlam {
   std::mt19937_64 rng_;
   AncestryGrid grid_;
   std::vector<Particle> particles_;
+  std::size_t best_ = 0;  // the particle the estimate is read from (BestAfterStep)
   mutable std::vector<Scratch> scratch_;  // one per thread
 
   std::unique_ptr<DpSlamFilter> low_;

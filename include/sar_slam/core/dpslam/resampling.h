@@ -1,6 +1,9 @@
 // Particle weights and resampling for the DP-SLAM filter.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -21,5 +24,25 @@ double EffectiveSampleSize(const std::vector<double>& weights);
 /// the spread is the smallest possible. @param weights normalised (sum 1, each >= 0).
 /// @return the index of the parent of each of the N new particles, in increasing order.
 std::vector<std::size_t> SystematicResample(const std::vector<double>& weights, std::mt19937_64& rng);
+
+/// The particle to read the estimate from once a step's weights are in (`weights` normalised).
+/// Without a resampling (`parents` empty) it is the heaviest, the first of equals. After one,
+/// every weight is equal and no longer tells the best particle: it is then the first new particle
+/// drawn from the heaviest parent that was drawn (`parents` as SystematicResample returned them).
+/// Systematic resampling draws a particle of weight >= 1/N at least once, so that parent is the
+/// heaviest particle itself unless rounding left it out.
+std::size_t BestAfterStep(const std::vector<double>& weights, const std::vector<std::size_t>& parents);
+
+/// Shifts the particles' log_weight so that the largest is 0: only their differences matter, and
+/// this keeps them bounded. When none is finite (no particle is preferred, and -inf minus -inf
+/// would be NaN from then on) every one becomes 0.
+template <typename Particles>
+void ShiftLogWeights(Particles& particles) {
+  double max = -std::numeric_limits<double>::infinity();
+  for (const auto& p : particles) {
+    if (std::isfinite(p.log_weight)) max = std::max(max, p.log_weight);
+  }
+  for (auto& p : particles) p.log_weight = std::isfinite(max) ? p.log_weight - max : 0.0;
+}
 
 }  // namespace sar_slam::core
