@@ -90,14 +90,20 @@ core::Status BagScanReader::ForEach(const std::function<bool(core::ScanInput&)>&
         continue;
       }
       if (plane == LaserPlane::kUpsideDown) core::MirrorBeamAngles(&input.scan);
-      input.odom_pose = *odom.pose;
+      const core::ScanVerdict odometry = gate.CheckOdometry(input.scan.stamp, *odom.pose, &input.odom_pose);
+      if (odometry != core::ScanVerdict::kAccepted) {
+        drop(core::ToString(odometry));
+        continue;
+      }
+      input.odom_correction = gate.odometry_correction();
       input.laser_mount = *mount.pose;
-      const double stamp = input.scan.stamp;
+      const double stamp = input.scan.stamp;  // the consumer may move the input away
+      const core::Pose2D odom_used = input.odom_pose;
       if (!consume(input)) {
         drop("rejected_by_pipeline");
         continue;
       }
-      gate.MarkUsed(stamp);
+      gate.MarkUsed(stamp, odom_used);
       ++counts_.scans_used;
     }
   } catch (const rosbag::BagException& e) {

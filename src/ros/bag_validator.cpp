@@ -1,5 +1,7 @@
 #include "sar_slam/ros/bag_validator.h"
 
+#include "sar_slam/core/sensors/scan_gate.h"
+
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -9,8 +11,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace sar_slam::ros_bridge {
 namespace {
@@ -20,6 +24,9 @@ constexpr char kOdometryType[] = "nav_msgs/Odometry";
 constexpr char kTfType[] = "tf2_msgs/TFMessage";
 // Listed per topic before "... and N more".
 constexpr std::size_t kMaxListed = 5;
+// A moving transform may end this long (s) before the last scan, or start after the first,
+// before the scans it leaves out are worth a warning (one odometry period or so).
+constexpr double kTfCoverageSlack = 1.0;
 
 std::string Plain(double value) {
   std::ostringstream text;
@@ -66,6 +73,8 @@ struct TopicState {
   std::string child_frame_id;  // Odometry
   std::size_t child_frame_changes = 0;
   std::size_t bad_poses = 0;
+  std::size_t non_finite = 0;  // tf: transforms with NaN or inf
+  std::size_t jumps = 0;       // tf: steps no robot drives
 };
 
 class Validator {
@@ -107,6 +116,7 @@ class Validator {
     if (!any_odometry) Warn("", "no nav_msgs/Odometry topic");
     CheckTfTree();
     if (any_scan) CheckScanFramesReachOdometry();
+    if (any_scan) CheckTfCoversTheScans();
     report.parent = parent_;
     report.findings = std::move(findings_);
     return report;
@@ -233,9 +243,21 @@ class Validator {
       if (!inserted && it->second != parent && two_parents_.insert(child).second) {
         Error(state.summary.topic, "frame '" + child + "' has two parents: '" + it->second + "' and '" + parent + "'");
       }
+      const geometry_msgs::Vector3& t = transform.transform.translation;
+      const geometry_msgs::Quaternion& q = transform.transform.rotation;
+      if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z) || !std::isfinite(q.x) ||
+          !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w)) {
+        if (state.non_finite++ < kMaxListed) {
+          Error(state.summary.topic, parent + " -> " + child + " at " + Seconds(transform.header.stamp.toSec()) +
+                                         " is not finite (NaN or inf): tf2 refuses it, and a scan there has no pose");
+        }
+        continue;
+      }
       if (is_static) continue;
-      StampSeries& series = edges_[parent + " -> " + child];
+      const std::string edge = parent + " -> " + child;
+      StampSeries& series = edges_[edge];
       const double stamp = transform.header.stamp.toSec();
+      CheckJump(state, edge, stamp, t);
       const std::string problem = series.Add(stamp);
       if (problem.empty()) continue;
       if (problem == "goes backwards") {
@@ -246,6 +268,48 @@ class Validator {
       if (state.listed++ < kMaxListed) {
         Error(state.summary.topic, parent + " -> " + child + " at " + Seconds(stamp) + " " + problem +
                                        " (previous " + Seconds(series.stamps()[series.stamps().size() - 2]) + ")");
+      }
+    }
+  }
+
+  // A step of a moving transform no robot drives (ScanGate's jump: more than kMaxOdometryStep and
+  // than kMaxOdometrySpeed allow): mapping drops the scans there and bridges it.
+  void CheckJump(TopicState& state, const std::string& edge, double stamp, const geometry_msgs::Vector3& t) {
+    const auto last = last_translation_.find(edge);
+    if (last != last_translation_.end()) {
+      const auto& [last_stamp, x, y] = last->second;
+      const double step = std::hypot(t.x - x, t.y - y);
+      if (step > std::max(core::kMaxOdometryStep, core::kMaxOdometrySpeed * std::abs(stamp - last_stamp)) &&
+          state.jumps++ < kMaxListed) {
+        Warn(state.summary.topic, edge + " jumps " + Plain(step) + " m at " + Seconds(stamp) + " (from " +
+                                      Seconds(last_stamp) + "): the mappers drop the scans there as odometry_jump");
+      }
+    }
+    last_translation_[edge] = {stamp, t.x, t.y};
+  }
+
+  // Scans outside the time a moving transform covers cannot be placed: the mappers interpolate
+  // odometry and never extrapolate it.
+  void CheckTfCoversTheScans() {
+    double first_scan = std::numeric_limits<double>::infinity(), last_scan = -first_scan;
+    for (const auto& [topic, state] : topics_) {
+      if (state.summary.type != kLaserScanType || state.series.stamps().empty()) continue;
+      first_scan = std::min(first_scan, state.summary.first_stamp);
+      last_scan = std::max(last_scan, state.summary.last_stamp);
+    }
+    if (!std::isfinite(first_scan)) return;
+    for (const auto& [edge, series] : edges_) {
+      const std::vector<double>& stamps = series.stamps();
+      if (stamps.empty()) continue;
+      const double first = *std::min_element(stamps.begin(), stamps.end());
+      const double last = *std::max_element(stamps.begin(), stamps.end());
+      if (last < last_scan - kTfCoverageSlack) {
+        Warn("", edge + " ends at " + Seconds(last) + ", " + Seconds(last_scan - last) +
+                     " s before the last scan: the scans after it have no odometry and are dropped");
+      }
+      if (first > first_scan + kTfCoverageSlack) {
+        Warn("", edge + " starts at " + Seconds(first) + ", " + Seconds(first - first_scan) +
+                     " s after the first scan: the scans before it have no odometry and are dropped");
       }
     }
   }
@@ -327,6 +391,7 @@ class Validator {
   std::map<std::string, std::string> parent_;
   std::set<std::string> two_parents_;
   std::map<std::string, StampSeries> edges_;
+  std::map<std::string, std::tuple<double, double, double>> last_translation_;  // edge -> stamp, x, y
   std::map<std::string, std::string> scan_frames_;
   std::set<std::string> odometry_frames_;
   std::vector<Finding> findings_;

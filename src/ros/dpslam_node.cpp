@@ -214,12 +214,25 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
       return;
     }
   }
-  input.odom_pose = *odom.pose;
-  input.laser_mount = *mount.pose;
+  core::ScanVerdict odometry;
+  double jump = 0.0;
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
-    gate_.MarkUsed(input.scan.stamp);
+    odometry = gate_.CheckOdometry(input.scan.stamp, *odom.pose, &input.odom_pose);
+    input.odom_correction = gate_.odometry_correction();
+    jump = gate_.last_jump();
+    if (odometry == core::ScanVerdict::kAccepted) gate_.MarkUsed(input.scan.stamp, input.odom_pose);
   }
+  if (odometry != core::ScanVerdict::kAccepted) {
+    std::ostringstream detail;
+    detail << "stamp " << msg->header.stamp << ": " << options_.odom_frame << " -> " << options_.base_frame << " moved "
+           << jump << " m since the last scan used (more than " << core::kMaxOdometryStep << " m and "
+           << core::kMaxOdometrySpeed << " m/s allow): taken as a jump of the odometry (a restarted base driver or a"
+           << " bad message); the scan is dropped and the odometry continued from the last scan's pose";
+    Drop(core::ToString(odometry), detail.str());
+    return;
+  }
+  input.laser_mount = *mount.pose;
   const core::BeamCounts beams = core::CountBeams(input.scan);
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -288,7 +301,8 @@ void DpSlamNode::Process(const core::ScanInput& input) {
     stats_.prior_floor = filter_->prior_floor();
     stats_.odometry_scale = filter_->odometry_scale();
     // gmapping's convention: map -> odom places the odometry under the best particle's pose.
-    map_to_odom_ = best * input.odom_pose.inverse();
+    // input.odom_pose is the measured odometry behind the correction bridging its jumps.
+    map_to_odom_ = best * input.odom_pose.inverse() * input.odom_correction;
   }
 
   const std::optional<core::PoseWithCovariance> moments = core::WeightedPoseMoments(particles);

@@ -23,7 +23,7 @@ LaserScan Scan(double stamp, std::size_t beams) {
 TEST(ScanGate, KeepsTheFirstBeamCountAndRequiresIncreasingStamps) {
   ScanGate gate;
   EXPECT_EQ(gate.Check(Scan(10.0, 100)), ScanVerdict::kAccepted);
-  gate.MarkUsed(10.0);
+  gate.MarkUsed(10.0, Pose2D());
   EXPECT_EQ(gate.Check(Scan(10.0, 100)), ScanVerdict::kStampNotIncreasing);  // equal
   EXPECT_EQ(gate.Check(Scan(9.9, 100)), ScanVerdict::kStampNotIncreasing);   // older
   EXPECT_EQ(gate.Check(Scan(10.1, 99)), ScanVerdict::kBeamCountChanged);
@@ -72,14 +72,51 @@ TEST(ScanGate, NamesItsVerdictsAsTheOfflineStatsDo) {
   EXPECT_STREQ(ToString(ScanVerdict::kBeamCountChanged), "beam_count_changed");
   EXPECT_STREQ(ToString(ScanVerdict::kStampNotIncreasing), "stamp_not_increasing");
   EXPECT_STREQ(ToString(ScanVerdict::kNoUsableBeams), "no_usable_beams");
+  EXPECT_STREQ(ToString(ScanVerdict::kOdometryJump), "odometry_jump");
 }
 
 TEST(ScanGate, ResetForgetsBeamCountAndStamp) {
   ScanGate gate;
   ASSERT_EQ(gate.Check(Scan(5.0, 10)), ScanVerdict::kAccepted);
-  gate.MarkUsed(5.0);
+  gate.MarkUsed(5.0, Pose2D(1, 2, 0));
+  Pose2D corrected;
+  ASSERT_EQ(gate.CheckOdometry(5.1, Pose2D(900, 0, 0), &corrected), ScanVerdict::kOdometryJump);
   gate.Reset();
   EXPECT_EQ(gate.Check(Scan(1.0, 20)), ScanVerdict::kAccepted);
+  EXPECT_EQ(gate.CheckOdometry(1.0, Pose2D(900, 0, 0), &corrected), ScanVerdict::kAccepted);
+  EXPECT_EQ(corrected.x, 900.0);  // the correction is gone too
+}
+
+// A driver restart puts the odometry back at zero, a corrupt message throws it a kilometre: the
+// scan there is dropped, and the odometry goes on from the last scan used, so the next scans'
+// steps are the robot's own again.
+TEST(ScanGate, AnOdometryJumpIsDroppedAndBridged) {
+  ScanGate gate;
+  Pose2D corrected;
+  ASSERT_EQ(gate.CheckOdometry(0.0, Pose2D(10, 5, 0.5), &corrected), ScanVerdict::kAccepted);
+  gate.MarkUsed(0.0, corrected);
+  // 4.9 m in 0.1 s is under the 5 m step; 30 m after a 10 s gap is under 5 m/s.
+  ASSERT_EQ(gate.CheckOdometry(0.1, Pose2D(10, 9.9, 0.5), &corrected), ScanVerdict::kAccepted);
+  gate.MarkUsed(0.1, corrected);
+  ASSERT_EQ(gate.CheckOdometry(10.1, Pose2D(10, 39.9, 0.5), &corrected), ScanVerdict::kAccepted);
+  gate.MarkUsed(10.1, corrected);
+  // A glitched message 1 km off: dropped, and the odometry continued from the last scan's pose.
+  EXPECT_EQ(gate.CheckOdometry(10.2, Pose2D(1010, 39.9, 0.5), &corrected), ScanVerdict::kOdometryJump);
+  EXPECT_NEAR(gate.last_jump(), 1000.0, 1e-9);
+  EXPECT_NEAR(corrected.x, 10.0, 1e-9);
+  EXPECT_NEAR(corrected.y, 39.9, 1e-9);
+  // The next message is right again: a jump back, bridged too.
+  EXPECT_EQ(gate.CheckOdometry(10.3, Pose2D(10.1, 39.9, 0.5), &corrected), ScanVerdict::kOdometryJump);
+  // The driver restarts at zero, heading 0; the robot drives 0.2 m forward in its new frame.
+  ASSERT_EQ(gate.CheckOdometry(10.4, Pose2D(0, 0, 0), &corrected), ScanVerdict::kOdometryJump);
+  ASSERT_EQ(gate.CheckOdometry(10.5, Pose2D(0.2, 0, 0), &corrected), ScanVerdict::kAccepted);
+  // The step goes on from the last scan used, (10, 39.9) facing 0.5 rad, along that heading.
+  EXPECT_NEAR(corrected.x, 10.0 + 0.2 * std::cos(0.5), 1e-9);
+  EXPECT_NEAR(corrected.y, 39.9 + 0.2 * std::sin(0.5), 1e-9);
+  EXPECT_NEAR(corrected.theta, 0.5, 1e-9);
+  const Pose2D expected_correction = Pose2D(10, 39.9, 0.5);  // last used * (restart pose)^-1
+  EXPECT_NEAR(gate.odometry_correction().x, expected_correction.x, 1e-9);
+  EXPECT_NEAR(gate.odometry_correction().theta, expected_correction.theta, 1e-9);
 }
 
 }  // namespace

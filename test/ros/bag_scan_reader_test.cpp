@@ -154,6 +154,39 @@ std::vector<core::ScanInput> ReadAll(const std::string& path, BagScanReader* rea
   return inputs;
 }
 
+// One corrupt odometry message 1 km off (at 3 s, between the scans at 2.75 and 3.5 s): the two
+// scans whose odometry it reaches are dropped as jumps, and the odometry goes on from the last scan
+// used, so the rest of the run keeps its steps instead of landing a kilometre away (or growing a
+// grid until memory runs out, as it did before the check).
+TEST_F(BagScanReaderTest, AnOdometryJumpIsDroppedAndTheOdometryContinued) {
+  const std::string path = (dir_ / "jump.bag").string();
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    tf2_msgs::TFMessage statics;
+    statics.transforms.push_back(Tf(1.0, "base_link", "base_laser", 0.1));
+    bag.write("/tf_static", ros::Time(1.0), statics);
+    for (int i = 0; i <= 10; ++i) {
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(Tf(1.0 + 0.5 * i, "odom", "base_link", 0.05 * i + (i == 4 ? 1000.0 : 0.0)));
+      bag.write("/tf", ros::Time(1.0 + 0.5 * i), tf);
+    }
+    for (int i = 0; i < 6; ++i) {
+      const sensor_msgs::LaserScan scan = ElevenBeamScan(1.25 + 0.75 * i, std::vector<float>(11, 2.0f));
+      bag.write("/scan", scan.header.stamp, scan);
+    }
+  }
+  BagScanReader reader;
+  const std::vector<core::ScanInput> inputs = ReadAll(path, &reader);
+  EXPECT_EQ(reader.counts().dropped, (std::map<std::string, std::size_t>{{"odometry_jump", 2}}));
+  ASSERT_EQ(inputs.size(), 4u);
+  // Measured odometry 0.025, 0.1, (500.2, 0.25 dropped), 0.325, 0.4: the motion of the two
+  // dropped scans' interval, 0.15 m, is lost; every other step is the robot's own.
+  const std::vector<double> expected = {0.025, 0.1, 0.175, 0.25};
+  for (std::size_t i = 0; i < inputs.size(); ++i) EXPECT_NEAR(inputs[i].odom_pose.x, expected[i], 1e-9) << "scan " << i;
+  EXPECT_NEAR(inputs.back().odom_correction.x, -0.15, 1e-9);
+  EXPECT_NEAR(inputs.front().odom_correction.x, 0.0, 1e-12);
+}
+
 // A laser mounted upside down sweeps its beams the other way seen from above: its scans are
 // mirrored, so the same wall seen by it (ranges in the opposite order) lands where the level
 // laser's does. A laser whose plane is tilted beyond kMaxLaserTiltRadians is refused.

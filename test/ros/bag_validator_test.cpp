@@ -9,6 +9,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <filesystem>
+#include <limits>
 #include <unistd.h>
 
 namespace sar_slam::ros_bridge {
@@ -165,7 +166,40 @@ TEST(ValidateBag, ScanFrameOutsideTheTfTreeAndGaps) {
                 "/scan: frame_id '/laser' starts with '/', which tf2 refuses",
                 "/scan: 1 gap(s) longer than 5.000000 s (5 x the median period 1.000000 s); the longest is 6.500000 "
                 "s, ending at 16.500000",
-                "no nav_msgs/Odometry topic"}));
+                "no nav_msgs/Odometry topic",
+                "odom -> base_link ends at 1.000000, 15.500000 s before the last scan: the scans after it have no "
+                "odometry and are dropped"}));
+}
+
+// What made the mappers drop scans without bag_validate saying a word (a review's bags): NaN in a
+// transform, one message thrown a kilometre, and odometry that starts after the first scan.
+TEST(ValidateBag, NonFiniteTransformsJumpsAndOdometryThatMissesScans) {
+  const std::string path = TempBag("odometry");
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    bag.write("/tf_static", ToRosTime(1.0), Tf(1.0, "base_link", "base_laser"));
+    for (int i = 0; i <= 10; ++i) bag.write("/scan", ToRosTime(1.0 + i), Scan(1.0 + i, 3, "base_laser"));
+    for (int i = 0; i <= 20; ++i) {
+      const double stamp = 3.0 + 0.5 * i;  // from 3 s: the scans at 1 and 2 s have none
+      tf2_msgs::TFMessage tf = Tf(stamp, "odom", "base_link");
+      tf.transforms[0].transform.translation.x = 0.05 * i + (i == 8 ? 1000.0 : 0.0);
+      if (i == 12) tf.transforms[0].transform.rotation.w = std::numeric_limits<double>::quiet_NaN();
+      bag.write("/tf", ToRosTime(stamp), tf);
+    }
+  }
+  const BagReport report = ValidateBag(path);
+  EXPECT_EQ(Messages(report, Severity::kError),
+            (std::vector<std::string>{"/tf: odom -> base_link at 9.000000 is not finite (NaN or inf): tf2 refuses it, "
+                                      "and a scan there has no pose"}));
+  EXPECT_EQ(Messages(report, Severity::kWarning),
+            (std::vector<std::string>{
+                "/tf: odom -> base_link jumps 1000.05 m at 7.000000 (from 6.500000): the mappers drop the scans there as "
+                "odometry_jump",
+                "/tf: odom -> base_link jumps 999.95 m at 7.500000 (from 7.000000): the mappers drop the scans there as "
+                "odometry_jump",
+                "no nav_msgs/Odometry topic",
+                "odom -> base_link starts at 3.000000, 2.000000 s after the first scan: the scans before it have no "
+                "odometry and are dropped"}));
 }
 
 TEST(ValidateBag, NoScanAndNoFile) {

@@ -1,5 +1,7 @@
 #include "sar_slam/core/sensors/scan_gate.h"
 
+#include <algorithm>
+
 namespace sar_slam::core {
 
 const char* ToString(ScanVerdict verdict) {
@@ -9,6 +11,7 @@ const char* ToString(ScanVerdict verdict) {
     case ScanVerdict::kBeamCountChanged: return "beam_count_changed";
     case ScanVerdict::kStampNotIncreasing: return "stamp_not_increasing";
     case ScanVerdict::kNoUsableBeams: return "no_usable_beams";
+    case ScanVerdict::kOdometryJump: return "odometry_jump";
   }
   return "unknown";
 }
@@ -20,6 +23,17 @@ ScanVerdict ScanGate::Check(const LaserScan& scan) {
   if (CountBeams(scan).usable() == 0) return ScanVerdict::kNoUsableBeams;
   if (used_ && scan.stamp <= last_stamp_) return ScanVerdict::kStampNotIncreasing;
   return ScanVerdict::kAccepted;
+}
+
+ScanVerdict ScanGate::CheckOdometry(double stamp, const Pose2D& measured, Pose2D* corrected) {
+  *corrected = correction_ * measured;
+  if (!used_) return ScanVerdict::kAccepted;
+  const double step = (corrected->translation() - last_odom_.translation()).norm();
+  if (step <= std::max(kMaxOdometryStep, kMaxOdometrySpeed * (stamp - last_stamp_))) return ScanVerdict::kAccepted;
+  last_jump_ = step;
+  correction_ = last_odom_ * measured.inverse();
+  *corrected = last_odom_;
+  return ScanVerdict::kOdometryJump;
 }
 
 }  // namespace sar_slam::core

@@ -15,8 +15,11 @@ namespace sar_slam::core {
 /// One laser scan with the odometry at its stamp.
 struct ScanInput {
   LaserScan scan;
-  Pose2D odom_pose;    ///< odom -> base_link at scan.stamp
+  Pose2D odom_pose;    ///< odom -> base_link at scan.stamp (behind odom_correction)
   Pose2D laser_mount;  ///< base_link -> laser frame (static)
+  /// The measured odom frame in the one odom_pose is in: identity unless ScanGate::CheckOdometry
+  /// bridged a jump of the odometry (odom_pose = odom_correction * measured).
+  Pose2D odom_correction = Pose2D();
 };
 
 class MappingPipeline {
