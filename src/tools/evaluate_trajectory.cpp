@@ -7,6 +7,7 @@
 
 #include <iostream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -56,6 +57,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto error = sar_slam::core::EvaluateTrajectory(ref.poses, est.poses, max_dt, far);
+  for (const auto& [name, repeated] : {std::pair{files[0], error.repeated_reference_stamps},
+                                       std::pair{files[1], error.repeated_estimate_stamps}}) {
+    if (repeated > 0) {
+      std::cerr << "evaluate_trajectory: warning: " << name << ": " << repeated
+                << " poses repeat an earlier pose's stamp; of poses sharing a stamp the first in the file is used\n";
+    }
+  }
+  if (error.backward_reference_stamps > 0) {
+    std::cerr << "evaluate_trajectory: warning: " << files[0] << ": " << error.backward_reference_stamps
+              << " poses are older than the one before them; the relations follow the file's order (the order the"
+                 " trajectory was driven in)\n";
+  }
   std::cout << sar_slam::core::FormatTrajectoryError(error);
   return error.matched == 0 ? 1 : 0;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 namespace sar_slam::core {
 namespace {
@@ -78,10 +79,72 @@ TEST(EvaluateTrajectory, OneDisplacedPoseHandComputed) {
             "RESULT ate=" + std::string(std::to_string(e.ate_rmse)).substr(0, 6) + " rel=0.0209 far=0.0133 matched=24/24\n");
 }
 
-TEST(EvaluateTrajectory, NoMatchGivesZeroCounts) {
+TEST(EvaluateTrajectory, NoMatchGivesZeroCountsAndNoFigure) {
   const TrajectoryError e = EvaluateTrajectory(Rectangle(), {{0.0, Pose2D()}});
   EXPECT_EQ(e.matched, 0u);
   EXPECT_EQ(e.reference_poses, 24u);
+  const std::string report = FormatTrajectoryError(e);
+  EXPECT_EQ(report.substr(report.rfind("RESULT")), "RESULT ate=nan rel=nan far=nan matched=0/24\n");
+}
+
+TEST(EvaluateTrajectory, APathShorterThanTheFarDistanceHasNoFarFigure) {
+  const Trajectory2D ref = Rectangle();  // 11.5 m of path
+  const TrajectoryError e = EvaluateTrajectory(ref, ref, 0.05, 20.0);
+  EXPECT_EQ(e.far_translation.count, 0u);
+  const std::string report = FormatTrajectoryError(e);
+  EXPECT_EQ(report.substr(report.rfind("RESULT")), "RESULT ate=0.0000 rel=0.0000 far=nan matched=24/24\n");
+}
+
+// The matching takes the reference in any order; the relations follow its order as given (the
+// order it was driven in, which a log's stamps can contradict), and stamps that go backwards are
+// counted, so the tool can say the relations are the file's.
+TEST(EvaluateTrajectory, RelationsFollowTheReferenceAsGivenAndBackwardStampsAreCounted) {
+  const Trajectory2D ref = Rectangle();
+  Trajectory2D est = ref;
+  est[5].pose.y += 0.24;
+  const TrajectoryError sorted = EvaluateTrajectory(ref, est, 0.05, 3.0);
+  EXPECT_EQ(sorted.backward_reference_stamps, 0u);
+  Trajectory2D shuffled = ref;
+  std::mt19937 prng(3);
+  std::shuffle(shuffled.begin(), shuffled.end(), prng);
+  const TrajectoryError mixed = EvaluateTrajectory(shuffled, est, 0.05, 3.0);
+  EXPECT_EQ(mixed.matched, sorted.matched);
+  EXPECT_NEAR(mixed.ate_rmse, sorted.ate_rmse, 1e-12);
+  EXPECT_GT(mixed.backward_reference_stamps, 0u);
+  EXPECT_EQ(CountBackwardStamps({{1.0, {}}, {3.0, {}}, {2.0, {}}, {4.0, {}}, {0.5, {}}}), 2u);
+}
+
+TEST(EvaluateTrajectory, TheFarPathRunsAlongEveryReferencePose) {
+  // The estimate lacks the two poses at the corner (2, 0): the chord between its neighbours is
+  // 0.71 m where the reference drove 1 m. Along the whole reference, a pair starts at each matched
+  // pose up to 8.5 m of the 11.5 m path: poses 0-17 but the missing 4 and 16, 16 pairs. Along the
+  // matched poses alone the path would be 0.59 m short, and it would be 15.
+  const Trajectory2D ref = Rectangle();
+  Trajectory2D est;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    if (k != 4 && k != 16) est.push_back(ref[k]);
+  }
+  const TrajectoryError e = EvaluateTrajectory(ref, est, 0.05, 3.0);
+  EXPECT_EQ(e.matched, 22u);
+  EXPECT_EQ(e.far_translation.count, 16u);
+}
+
+TEST(MatchByStamp, OfPosesSharingAStampTheFirstInTheFileIsMatched) {
+  const Trajectory2D ref = {{10.0, {}}, {11.0, {}}};
+  const Trajectory2D est = {{10.02, Pose2D(1, 0, 0)}, {10.02, Pose2D(2, 0, 0)}, {11.0, Pose2D(3, 0, 0)},
+                            {11.0, Pose2D(4, 0, 0)}};
+  const auto m = MatchByStamp(ref, est, 0.05);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m[0].estimate.pose.x, 1.0);  // the nearest stamp is later than the reference's
+  EXPECT_DOUBLE_EQ(m[1].estimate.pose.x, 3.0);  // the same stamp
+  Trajectory2D later = {{9.98, Pose2D(5, 0, 0)}, {9.98, Pose2D(6, 0, 0)}};
+  EXPECT_DOUBLE_EQ(MatchByStamp(ref, later, 0.05).front().estimate.pose.x, 5.0);  // earlier than it
+}
+
+TEST(CountRepeatedStamps, CountsTheSecondAndLaterOfEachStamp) {
+  EXPECT_EQ(CountRepeatedStamps({{1.0, {}}, {2.0, {}}, {1.0, {}}, {1.0, {}}, {3.0, {}}}), 2u);
+  EXPECT_EQ(CountRepeatedStamps(Rectangle()), 0u);
+  EXPECT_EQ(CountRepeatedStamps({}), 0u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 namespace sar_slam::core {
@@ -12,18 +13,38 @@ std::vector<MatchedPose> MatchByStamp(const Trajectory2D& reference, const Traje
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const StampedPose2D& a, const StampedPose2D& b) { return a.stamp < b.stamp; });
   std::vector<MatchedPose> matches;
-  for (const StampedPose2D& ref : reference) {
+  for (std::size_t r = 0; r < reference.size(); ++r) {
+    const StampedPose2D& ref = reference[r];
     const auto it = std::lower_bound(sorted.begin(), sorted.end(), ref.stamp,
                                      [](const StampedPose2D& p, double t) { return p.stamp < t; });
     const StampedPose2D* best = nullptr;
     if (it != sorted.end()) best = &*it;
     if (it != sorted.begin()) {
-      const StampedPose2D* before = &*(it - 1);
-      if (best == nullptr || ref.stamp - before->stamp <= best->stamp - ref.stamp) best = before;
+      // Of poses that share a stamp, the first in the file (the sort is stable).
+      auto before = it - 1;
+      while (before != sorted.begin() && (before - 1)->stamp == before->stamp) --before;
+      if (best == nullptr || ref.stamp - before->stamp <= best->stamp - ref.stamp) best = &*before;
     }
-    if (best != nullptr && std::abs(best->stamp - ref.stamp) <= max_dt) matches.push_back({ref, *best});
+    if (best != nullptr && std::abs(best->stamp - ref.stamp) <= max_dt) {
+      matches.push_back({ref, *best, r});
+    }
   }
   return matches;
+}
+
+std::size_t CountBackwardStamps(const Trajectory2D& trajectory) {
+  std::size_t backward = 0;
+  for (std::size_t k = 1; k < trajectory.size(); ++k) backward += trajectory[k].stamp < trajectory[k - 1].stamp ? 1 : 0;
+  return backward;
+}
+
+std::size_t CountRepeatedStamps(const Trajectory2D& trajectory) {
+  std::vector<double> stamps;
+  for (const StampedPose2D& p : trajectory) stamps.push_back(p.stamp);
+  std::sort(stamps.begin(), stamps.end());
+  std::size_t repeated = 0;
+  for (std::size_t k = 1; k < stamps.size(); ++k) repeated += stamps[k] == stamps[k - 1] ? 1 : 0;
+  return repeated;
 }
 
 ErrorStats ComputeStats(const std::vector<double>& values) {
@@ -77,6 +98,11 @@ TrajectoryError EvaluateTrajectory(const Trajectory2D& reference, const Trajecto
   TrajectoryError out;
   out.reference_poses = reference.size();
   out.far_distance = far_distance;
+  out.repeated_reference_stamps = CountRepeatedStamps(reference);
+  out.repeated_estimate_stamps = CountRepeatedStamps(estimate);
+  out.backward_reference_stamps = CountBackwardStamps(reference);
+  // Consecutive poses and path lengths follow the reference as given: the order the robot drove
+  // it in, which a log's stamps can contradict in places (intel's 4 scans).
   const std::vector<MatchedPose> m = MatchByStamp(reference, estimate, max_dt);
   out.matched = m.size();
   if (m.empty()) return out;
@@ -96,9 +122,14 @@ TrajectoryError EvaluateTrajectory(const Trajectory2D& reference, const Trajecto
   out.consecutive_translation = ComputeStats(trans);
   out.consecutive_rotation_deg = ComputeStats(rot);
 
-  // Reference path length from the first matched pose, so pairs are found by a moving pointer.
-  std::vector<double> along(m.size(), 0.0);
-  for (std::size_t k = 1; k < m.size(); ++k) along[k] = along[k - 1] + (ref_points[k] - ref_points[k - 1]).norm();
+  // Reference path length from the first reference pose, along every one of them (a pose the
+  // estimate lacks is still on the path), so pairs are found by a moving pointer.
+  std::vector<double> path(reference.size(), 0.0);
+  for (std::size_t k = 1; k < reference.size(); ++k) {
+    path[k] = path[k - 1] + (reference[k].pose.translation() - reference[k - 1].pose.translation()).norm();
+  }
+  std::vector<double> along;
+  for (const MatchedPose& p : m) along.push_back(path[p.reference_index]);
   trans.clear();
   rot.clear();
   std::size_t j = 0;
@@ -114,6 +145,11 @@ TrajectoryError EvaluateTrajectory(const Trajectory2D& reference, const Trajecto
 }
 
 std::string FormatTrajectoryError(const TrajectoryError& e) {
+  // A figure over nothing is NaN, printed "nan", so no script reads it as a perfect score.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto mean = [nan](const ErrorStats& s) { return s.count > 0 ? s.mean : nan; };
+  const auto spread = [nan](const ErrorStats& s) { return s.count > 0 ? s.stddev : nan; };
+  const double ate = e.matched > 0 ? e.ate_rmse : nan;
   char buffer[1024];
   std::snprintf(buffer, sizeof(buffer),
                 "matched poses           %zu of %zu reference poses\n"
@@ -121,11 +157,11 @@ std::string FormatTrajectoryError(const TrajectoryError& e) {
                 "relation, consecutive   %.4f +- %.4f m   %.3f +- %.3f deg   (%zu pairs)\n"
                 "relation, %4.1f m        %.4f +- %.4f m   %.3f +- %.3f deg   (%zu pairs)\n"
                 "RESULT ate=%.4f rel=%.4f far=%.4f matched=%zu/%zu\n",
-                e.matched, e.reference_poses, e.ate_rmse, e.alignment.x, e.alignment.y,
-                e.alignment.theta * 180.0 / M_PI, e.consecutive_translation.mean, e.consecutive_translation.stddev,
-                e.consecutive_rotation_deg.mean, e.consecutive_rotation_deg.stddev, e.consecutive_translation.count,
-                e.far_distance, e.far_translation.mean, e.far_translation.stddev, e.far_rotation_deg.mean, e.far_rotation_deg.stddev,
-                e.far_translation.count, e.ate_rmse, e.consecutive_translation.mean, e.far_translation.mean, e.matched,
+                e.matched, e.reference_poses, ate, e.alignment.x, e.alignment.y, e.alignment.theta * 180.0 / M_PI,
+                mean(e.consecutive_translation), spread(e.consecutive_translation), mean(e.consecutive_rotation_deg),
+                spread(e.consecutive_rotation_deg), e.consecutive_translation.count, e.far_distance,
+                mean(e.far_translation), spread(e.far_translation), mean(e.far_rotation_deg), spread(e.far_rotation_deg),
+                e.far_translation.count, ate, mean(e.consecutive_translation), mean(e.far_translation), e.matched,
                 e.reference_poses);
   return buffer;
 }
