@@ -19,6 +19,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -91,8 +92,9 @@ OrNull<T> JsonOrNull(const std::optional<T>& value) {
   return {value};
 }
 
-void WriteStats(const std::string& path, const OfflineMapperOptions& options, const OfflineMapperReport& r) {
+core::Status WriteStats(const std::string& path, const OfflineMapperOptions& options, const OfflineMapperReport& r) {
   std::ofstream out(path);
+  if (!out) return core::Status::Error(path + ": cannot open for writing");
   out << std::setprecision(6) << std::fixed;
   out << "{\n"
       << "  \"pipeline\": " << JsonString(options.pipeline) << ",\n"
@@ -128,6 +130,9 @@ void WriteStats(const std::string& path, const OfflineMapperOptions& options, co
       << "  \"ground_truth_poses\": " << r.ground_truth_poses << ",\n"
       << "  \"ground_truth_skipped\": " << r.ground_truth_skipped << "\n"
       << "}\n";
+  out.close();
+  if (!out) return core::Status::Error(path + ": write failed (disk full?)");
+  return core::Status::Ok();
 }
 
 // The bag's ground truth (kGroundTruthOdomTopic, as make_demo_bag and carmen_to_bag write it) as a
@@ -146,6 +151,36 @@ core::Trajectory2D ReadGroundTruth(const std::string& bag_path, std::size_t* ski
   }
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
   return out;
+}
+
+// Removes what an earlier run left in `out_dir` that this one will not write again: its
+// ground_truth.tum (when this bag has none), and its sub-map grids (submaps/NNN.pgm and .yaml, all
+// of them: this run writes its own) with submaps.json when this pipeline has no sub-maps. Only files
+// of those names go; anything else in the folder stays. Returns the names removed.
+std::vector<std::string> RemoveStaleOutputs(const std::string& out_dir, bool ground_truth, bool submaps) {
+  std::vector<std::string> removed;
+  const auto remove = [&removed](const fs::path& path, const std::string& name) {
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec) && fs::remove(path, ec)) removed.push_back(name);
+  };
+  if (!ground_truth) remove(fs::path(out_dir) / "ground_truth.tum", "ground_truth.tum");
+  if (!submaps) remove(fs::path(out_dir) / "submaps.json", "submaps.json");
+  const fs::path grids = fs::path(out_dir) / "submaps";
+  std::error_code ec;
+  std::size_t grid_files = 0;
+  for (fs::directory_iterator it(grids, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const std::string stem = it->path().stem().string();
+    const std::string extension = it->path().extension().string();
+    const bool numbered = !stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; });
+    std::error_code removed_ec;
+    if (numbered && (extension == ".pgm" || extension == ".yaml") && it->is_regular_file() && fs::remove(it->path(), removed_ec)) {
+      ++grid_files;
+    }
+  }
+  if (grid_files > 0) removed.push_back("submaps/ (" + std::to_string(grid_files) + " grid files)");
+  if (!submaps) fs::remove(grids, ec);  // only if empty: a folder with other files stays
+  return removed;
 }
 
 }  // namespace
@@ -170,6 +205,16 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) return core::Status::Error("cannot create the output folder '" + options.out_dir + "': " + ec.message());
+  {
+    // Found out now, not after the whole mapping run: can this process write there?
+    const fs::path probe = fs::path(options.out_dir) / (".offline_mapper_probe_" + std::to_string(::getpid()));
+    const bool writable = static_cast<bool>(std::ofstream(probe));
+    fs::remove(probe, ec);
+    if (!writable) {
+      return core::Status::Error("cannot write in the output folder '" + options.out_dir +
+                                 "' (permissions? read-only file system?)");
+    }
+  }
 
   try {
     ProgressBar progress(options.progress, reader.scan_messages());
@@ -197,9 +242,11 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     const core::Trajectory2D& trajectory = pipeline.trajectory();
     const core::MapData map = pipeline.Map();
     const std::string out = options.out_dir + "/";
+    const core::Trajectory2D ground_truth = ReadGroundTruth(options.bag, &report.ground_truth_skipped);
+    report.removed_stale = RemoveStaleOutputs(options.out_dir, !ground_truth.empty(),
+                                              dynamic_cast<core::SubmapSource*>(&pipeline) != nullptr);
     core::SaveMap(map, out + "map");
     core::WriteTumFile(out + "trajectory.tum", trajectory);
-    const core::Trajectory2D ground_truth = ReadGroundTruth(options.bag, &report.ground_truth_skipped);
     if (!ground_truth.empty()) core::WriteTumFile(out + "ground_truth.tum", ground_truth);
     report.ground_truth_poses = ground_truth.size();
     core::WriteMapPng(out + "map.png", map, trajectory);
@@ -241,7 +288,7 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   report.cpu_seconds = CpuSeconds() - cpu_start;
   report.peak_memory_mb = PeakMemoryMb();
-  WriteStats(options.out_dir + "/stats.json", options, report);
+  if (core::Status written = WriteStats(options.out_dir + "/stats.json", options, report); !written.ok()) return written;
   return report;
 }
 

@@ -16,14 +16,19 @@
 
 int main(int argc, char** argv) {
   ros::Time::init();
-  if (argc != 2 && argc != 4) {
-    std::cerr << "usage: make_demo_bag OUT.bag [--seed N]\n";
+  const char kUsage[] = "usage: make_demo_bag OUT.bag [--seed N]\n";
+  if (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if ((argc != 2 && argc != 4) || argv[1][0] == '-') {  // an option is not a bag's name
+    std::cerr << kUsage;
     return 2;
   }
   sar_slam::core::DriveOptions options;
   if (argc == 4) {
     if (std::string(argv[2]) != "--seed") {
-      std::cerr << "make_demo_bag: unknown argument '" << argv[2] << "'\nusage: make_demo_bag OUT.bag [--seed N]\n";
+      std::cerr << "make_demo_bag: unknown argument '" << argv[2] << "'\n" << kUsage;
       return 2;
     }
     if (!sar_slam::core::ParseCountArgument(argv[3], 0, std::numeric_limits<std::uint64_t>::max(), &options.seed)) {

@@ -135,8 +135,13 @@ MapData LargeHall() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: make_scene_maps OUT_DIR\n";
+  const char kUsage[] = "usage: make_scene_maps OUT_DIR\n";
+  if (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (argc != 2 || argv[1][0] == '-') {  // an option is not a folder's name
+    std::cerr << kUsage;
     return 2;
   }
   const std::string dir = argv[1];

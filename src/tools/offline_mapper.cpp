@@ -87,5 +87,10 @@ int main(int argc, char** argv) {
   for (const auto& [reason, count] : r.dropped) std::printf(", %zu dropped (%s)", count, reason.c_str());
   std::printf("\noffline_mapper: %.2f s wall, %.2f s CPU, %.1f MB peak, map agreement %.4f; outputs in %s\n",
               r.wall_seconds, r.cpu_seconds, r.peak_memory_mb, r.map_agreement, options.out_dir.c_str());
+  if (!r.removed_stale.empty()) {
+    std::printf("offline_mapper: removed an earlier run's outputs this run does not write:");
+    for (const std::string& name : r.removed_stale) std::printf(" %s", name.c_str());
+    std::printf("\n");
+  }
   return 0;
 }

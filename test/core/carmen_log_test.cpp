@@ -323,6 +323,22 @@ INSTANTIATE_TEST_SUITE_P(
                   "not a CARMEN message: the first field 'flaser' is not a message name"}),
     [](const ::testing::TestParamInfo<Malformed>& info) { return std::string(info.param.name); });
 
+// A log cut off while it was written: the last line, "... 720.495 pippo 720.495" cut to "... 720",
+// still has the layout of a line without the host name, and would be read with stamp 720. A last
+// line without a newline is skipped as truncated.
+TEST(ReadCarmenLog, ALastLineWithoutANewlineIsTruncated) {
+  std::string cut = Flaser("5 6 7 8", 4, "720.495");
+  cut = cut.substr(0, cut.find(" 720.495")) + " 720";
+  const CarmenLog log = Read(Flaser("1 2 3 4", 4, "1") + cut);
+  ASSERT_EQ(log.lasers.size(), 1u);
+  ASSERT_EQ(log.summary.skipped.issues().size(), 1u);
+  EXPECT_EQ(log.summary.skipped.issues()[0].line, 2u);
+  EXPECT_EQ(log.summary.skipped.issues()[0].problem, LineProblem::kTruncated);
+  EXPECT_NE(log.summary.skipped.issues()[0].message.find("no newline"), std::string::npos);
+  // With its newline the same text is whole.
+  EXPECT_EQ(Read(Flaser("1 2 3 4", 4, "1") + Flaser("5 6 7 8", 4, "2")).lasers.size(), 2u);
+}
+
 TEST(ReadCarmenLog, CountsEveryReason) {
   const std::string text = "FLASER 4 1 2\nFLASER 4 1 2\nODOM 1 nan 3 0 0 0 5 host 5\nGARBAGE\n";
   const CarmenLog log = Read(text);

@@ -60,6 +60,9 @@ struct OfflineMapperReport {
   std::optional<double> odometry_scale;
   std::size_t ground_truth_poses = 0;    ///< poses written to ground_truth.tum (0: none, no file)
   std::size_t ground_truth_skipped = 0;  ///< /ground_truth/odom messages with a malformed pose or stamp
+  /// Outputs of an earlier run in the same folder that this run does not write again (its
+  /// ground_truth.tum, submaps.json, sub-map grids), removed so the folder holds one run.
+  std::vector<std::string> removed_stale;
 };
 
 /// Runs the whole job. @return the report, or the reason nothing could be written (unreadable bag,

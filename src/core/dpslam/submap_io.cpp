@@ -89,6 +89,7 @@ void WriteSubmaps(const std::string& folder, const std::vector<Submap>& submaps)
   const std::string path = folder + "/submaps.json";
   std::ofstream out(path);
   out << json.str();
+  out.close();
   if (!out) throw SubmapIoError("cannot write '" + path + "'");
 }
 

@@ -186,6 +186,7 @@ void SaveMap(const MapData& map, const std::string& base_path, const MapSaveOpti
     }
     pgm.write(reinterpret_cast<const char*>(row_pixels.data()), static_cast<std::streamsize>(row_pixels.size()));
   }
+  pgm.close();  // what is still buffered fails here on a full disk, not in the destructor unseen
   if (!pgm) throw MapIoError(pgm_path + ": write failed");
 
   std::ofstream yaml(yaml_path);
@@ -198,6 +199,7 @@ void SaveMap(const MapData& map, const std::string& base_path, const MapSaveOpti
        << "negate: 0\n"
        << "occupied_thresh: " << FormatDouble(options.occupied_thresh) << "\n"
        << "free_thresh: " << FormatDouble(options.free_thresh) << "\n";
+  yaml.close();
   if (!yaml) throw MapIoError(yaml_path + ": write failed");
 }
 

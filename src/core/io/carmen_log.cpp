@@ -350,6 +350,13 @@ CarmenLog ReadCarmenLog(std::istream& in, const CarmenReadOptions& options) {
       ++summary.comment_lines;
       continue;
     }
+    if (in.eof()) {
+      // The last line has no newline: the log was cut off while it was written or copied, and a
+      // line cut inside its last field (the timestamp) can still have a valid layout.
+      summary.skipped.Add(number, LineProblem::kTruncated,
+                          "the last line has no newline: the log was cut off there, and its last field may be cut short");
+      continue;
+    }
     const std::string_view name = fields[0];
     std::optional<Problem> problem;
     bool recognised = true;
