@@ -40,7 +40,7 @@ std::vector<DriveFrame> StronglyDriftingCorridors(const LaserProfile& laser, Dri
 }
 
 // Those corridors seen by a long-range laser (SICK LMS200): the filter must recover the true
-// trajectory far better than the odometry does (measured: odometry 0.45 m, DP-SLAM 0.019 m). The
+// trajectory far better than the odometry does (measured: odometry 0.45 m, DP-SLAM 0.039 m). The
 // URG-04LX in the same drive is the next test's.
 TEST(DpSlamFilter, CorrectsDriftingOdometryInTheDemoWorld) {
   DriveOptions drive;

@@ -10,7 +10,7 @@
 // never heard of (the MessageFilter queue holds 2: one is pushed out, two wait), then good scans
 // again. The node must stay up, count each drop under its reason, and still serve /map; save_map
 // must write what /map holds; map -> odom and the diagnostics must go on while a service holds the
-// filter; reset must start a new map.
+// filter; reset must start a new map; an odometry jump is dropped and taken up in map -> odom.
 #include "sar_slam/core/grid/map_io.h"
 #include "sar_slam/ros/msg_conversion.h"
 #include "sar_slam/SaveFile.h"
@@ -247,6 +247,29 @@ TEST(DpSlamBadInput, ResetStartsANewMapFromTheSameSeed) {
   h.Send(h.Scan(h.Stamp(0.05)));
   EXPECT_EQ(h.Count("scans processed"), 8u);
   EXPECT_EQ(h.Count("scans dropped"), 8u);
+}
+
+// A restarted base driver: odom -> base_link jumps 1 km between two scans (from 21.5 s on). The
+// scan there is dropped as odometry_jump, the next one is processed, and map -> odom takes the jump
+// up, so base_link stays where the robot stood in the map instead of flying off with the odometry.
+TEST(DpSlamBadInput, AnOdometryJumpIsDroppedAndMapToOdomTakesItUp) {
+  Harness& h = *harness;
+  tf2_msgs::TFMessage odometry;
+  for (int i = 0; i <= 40; ++i) {
+    geometry_msgs::TransformStamped t = test::Identity(h.Stamp(21.0 + 0.05 * i), "odom", "base_link");
+    if (i > 10) t.transform.translation.x = 1000.0;
+    odometry.transforms.push_back(t);
+  }
+  h.tf_pub.publish(odometry);
+  h.Send(h.Scan(h.Stamp(21.2)));
+  h.Send(h.Scan(h.Stamp(21.8)));  // the odometry 1 km on: a jump
+  h.Send(h.Scan(h.Stamp(22.3)));  // still there: the odometry goes on from the last scan's pose
+  EXPECT_EQ(h.Count("scans processed"), 10u);
+  EXPECT_EQ(h.Count("dropped: odometry_jump"), 1u);
+  ASSERT_TRUE(h.WaitFor([&] { return h.map_to_odom && h.map_to_odom->translation.x < -900.0; }))
+      << "map -> odom did not take the jump up";
+  EXPECT_NEAR(h.map_to_odom->translation.x, -1000.0, 0.1);
+  EXPECT_NEAR(h.map_to_odom->translation.y, 0.0, 0.1);
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ struct Harness {
   std::size_t diagnostics_received = 0;
   std::optional<nav_msgs::OccupancyGrid> map;
   std::vector<ros::Time> map_to_odom_stamps;
+  std::optional<geometry_msgs::Transform> map_to_odom;  // the latest
   std::vector<ros::Time> pose_stamps;  // of /dpslam/pose: one per scan processed
   ros::Time t0;
   std::size_t sent = 0;
@@ -64,7 +65,10 @@ struct Harness {
         });
     tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 1000, [this](const tf2_msgs::TFMessage::ConstPtr& msg) {
       for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-        if (t.header.frame_id == "map" && t.child_frame_id == "odom") map_to_odom_stamps.push_back(t.header.stamp);
+        if (t.header.frame_id == "map" && t.child_frame_id == "odom") {
+          map_to_odom_stamps.push_back(t.header.stamp);
+          map_to_odom = t.transform;
+        }
       }
     });
   }
