@@ -154,10 +154,12 @@ core::Trajectory2D ReadGroundTruth(const std::string& bag_path, std::size_t* ski
 }
 
 // Removes what an earlier run left in `out_dir` that this one will not write again: its
-// ground_truth.tum (when this bag has none), and its sub-map grids (submaps/NNN.pgm and .yaml, all
-// of them: this run writes its own) with submaps.json when this pipeline has no sub-maps. Only files
-// of those names go; anything else in the folder stays. Returns the names removed.
-std::vector<std::string> RemoveStaleOutputs(const std::string& out_dir, bool ground_truth, bool submaps) {
+// ground_truth.tum (when this bag has none), its sub-map grids numbered `submaps` or higher
+// (submaps/NNN.pgm and .yaml; this run writes 0 .. submaps - 1 over the rest), and submaps.json
+// when this pipeline has no sub-maps (`submaps` empty). Only files of those names go; anything else
+// in the folder stays. Returns the names removed.
+std::vector<std::string> RemoveStaleOutputs(const std::string& out_dir, bool ground_truth,
+                                            std::optional<std::size_t> submaps) {
   std::vector<std::string> removed;
   const auto remove = [&removed](const fs::path& path, const std::string& name) {
     std::error_code ec;
@@ -166,17 +168,17 @@ std::vector<std::string> RemoveStaleOutputs(const std::string& out_dir, bool gro
   if (!ground_truth) remove(fs::path(out_dir) / "ground_truth.tum", "ground_truth.tum");
   if (!submaps) remove(fs::path(out_dir) / "submaps.json", "submaps.json");
   const fs::path grids = fs::path(out_dir) / "submaps";
+  const std::size_t kept = submaps.value_or(0);
   std::error_code ec;
   std::size_t grid_files = 0;
   for (fs::directory_iterator it(grids, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
     const std::string stem = it->path().stem().string();
     const std::string extension = it->path().extension().string();
-    const bool numbered = !stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool numbered = !stem.empty() && stem.size() < 10 &&
+                          std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!numbered || (extension != ".pgm" && extension != ".yaml") || std::stoul(stem) < kept) continue;
     std::error_code removed_ec;
-    if (numbered && (extension == ".pgm" || extension == ".yaml") && it->is_regular_file() && fs::remove(it->path(), removed_ec)) {
-      ++grid_files;
-    }
+    if (it->is_regular_file(removed_ec) && fs::remove(it->path(), removed_ec)) ++grid_files;
   }
   if (grid_files > 0) removed.push_back("submaps/ (" + std::to_string(grid_files) + " grid files)");
   if (!submaps) fs::remove(grids, ec);  // only if empty: a folder with other files stays
@@ -243,15 +245,17 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     const core::MapData map = pipeline.Map();
     const std::string out = options.out_dir + "/";
     const core::Trajectory2D ground_truth = ReadGroundTruth(options.bag, &report.ground_truth_skipped);
-    report.removed_stale = RemoveStaleOutputs(options.out_dir, !ground_truth.empty(),
-                                              dynamic_cast<core::SubmapSource*>(&pipeline) != nullptr);
     core::SaveMap(map, out + "map");
     core::WriteTumFile(out + "trajectory.tum", trajectory);
     if (!ground_truth.empty()) core::WriteTumFile(out + "ground_truth.tum", ground_truth);
     report.ground_truth_poses = ground_truth.size();
     core::WriteMapPng(out + "map.png", map, trajectory);
-    if (auto* source = dynamic_cast<core::SubmapSource*>(&pipeline)) {
-      source->FinishSubmaps();
+    auto* source = dynamic_cast<core::SubmapSource*>(&pipeline);
+    if (source != nullptr) source->FinishSubmaps();
+    report.removed_stale =
+        RemoveStaleOutputs(options.out_dir, !ground_truth.empty(),
+                           source != nullptr ? std::optional<std::size_t>(source->submaps().size()) : std::nullopt);
+    if (source != nullptr) {
       core::WriteSubmaps(options.out_dir, source->submaps());
       report.submaps = source->submaps().size();
     }

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace sar_slam::ros_bridge {
 namespace {
@@ -161,6 +163,44 @@ TEST_F(OfflineMapperTest, UnreadableInputsAreErrorsNotCrashes) {
   result = RunOfflineMapper(options);
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().find("unknown pipeline 'nonsense'"), std::string::npos);
+}
+
+// A folder used again holds one run: an earlier run's ground truth and sub-maps, which this run (the
+// odometry pipeline, a bag without ground truth) does not write, are removed and named in the
+// report; files of other names stay.
+TEST_F(OfflineMapperTest, AnEarlierRunsOutputsThisRunDoesNotWriteAreRemoved) {
+  const std::string bag_path = (dir_ / "plain.bag").string();
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
+    tf2_msgs::TFMessage statics;
+    statics.transforms.push_back(Tf(1.0, "base_link", "base_laser", 0.0));
+    bag.write("/tf_static", ros::Time(1.0), statics);
+    for (int i = 1; i <= 5; ++i) {
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(Tf(i, "odom", "base_link", 0.1 * i));
+      bag.write("/tf", ros::Time(i), tf);
+    }
+    for (int i = 2; i <= 4; ++i) bag.write("/scan", ros::Time(i), Scan(i, 11));
+  }
+  const fs::path out = dir_ / "reused";
+  fs::create_directories(out / "submaps");
+  for (const char* stale : {"ground_truth.tum", "submaps.json", "submaps/000.pgm", "submaps/000.yaml", "submaps/notes.txt",
+                            "mine.txt"}) {
+    std::ofstream(out / stale) << "from before\n";
+  }
+  OfflineMapperOptions options;
+  options.bag = bag_path;
+  options.out_dir = out.string();
+  const core::Result<OfflineMapperReport> result = RunOfflineMapper(options);
+  ASSERT_TRUE(result.ok()) << result.error();
+  EXPECT_EQ(result.value().removed_stale,
+            (std::vector<std::string>{"ground_truth.tum", "submaps.json", "submaps/ (2 grid files)"}));
+  for (const char* gone : {"ground_truth.tum", "submaps.json", "submaps/000.pgm", "submaps/000.yaml"}) {
+    EXPECT_FALSE(fs::exists(out / gone)) << gone;
+  }
+  EXPECT_TRUE(fs::exists(out / "submaps/notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "mine.txt"));
+  EXPECT_TRUE(fs::exists(out / "trajectory.tum"));
 }
 
 TEST_F(OfflineMapperTest, NoUsableScanIsAnError) {
