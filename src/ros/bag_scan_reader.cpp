@@ -10,6 +10,8 @@
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <filesystem>
+#include <system_error>
 #include <vector>
 
 namespace sar_slam::ros_bridge {
@@ -19,6 +21,11 @@ core::Status BagScanReader::Open(const BagScanOptions& options) {
   if (options_.scan_topic.empty()) options_.scan_topic = kScanTopic;
   if (options_.odom_frame.empty()) options_.odom_frame = kOdomFrame;
   if (options_.base_frame.empty()) options_.base_frame = kBaseFrame;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options_.bag, ec)) {
+    return core::Status::Error("cannot read bag '" + options_.bag + "': " +
+                               (std::filesystem::exists(options_.bag, ec) ? "not a file" : "no such file"));
+  }
   try {
     bag_.open(options_.bag, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {

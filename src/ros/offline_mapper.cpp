@@ -237,8 +237,12 @@ core::Result<OfflineMapperReport> RunOfflineMapper(const OfflineMapperOptions& o
     if (!read.ok()) return read;
     report.scans_used = used.size();
     if (used.empty()) {
-      return core::Status::Error("no usable scan in '" + options.bag + "' (dropped: " +
-                                 std::to_string(report.scans_read) + "); check the tf tree with bag_validate");
+      std::string reasons;
+      for (const auto& [reason, count] : report.dropped) {
+        reasons += (reasons.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
+      }
+      return core::Status::Error("no usable scan in '" + options.bag + "' (" + std::to_string(report.scans_read) +
+                                 " read, dropped: " + reasons + "); check the bag with bag_validate");
     }
 
     const core::Trajectory2D& trajectory = pipeline.trajectory();

@@ -96,6 +96,21 @@ TEST(Tum, ReportsMalformedLinesWithTheirNumbers) {
   EXPECT_EQ(read.errors[5].message, "line 10: expected 8 fields (stamp x y z qx qy qz qw), found 9");
 }
 
+// A '#' starts a comment anywhere on a line: after a pose it annotates the pose, which is kept.
+TEST(Tum, ACommentAfterAPoseIsIgnored) {
+  std::istringstream file(
+      "1 0 0 0 0 0 0 1  # start\n"
+      "   # indented comment\n"
+      "2 3 0 0 0 0 0 1#no space\n"
+      "3 0 0 0 # cut short by a comment\n");
+  const TumReadResult read = ReadTum(file);
+  ASSERT_EQ(read.poses.size(), 2u);
+  EXPECT_EQ(read.poses[1].pose.x, 3.0);
+  EXPECT_EQ(read.comment_lines, 1u);
+  ASSERT_EQ(read.errors.size(), 1u);
+  EXPECT_EQ(read.errors[0].message, "line 4: expected 8 fields (stamp x y z qx qy qz qw), found 4");
+}
+
 TEST(Tum, ReadsTheYawOfARolledQuaternion) {
   // Yaw 0.5 after a roll of 0.3 (q = q_z(yaw) q_x(roll)): the planar reading keeps yaw only.
   const Eigen::Quaterniond q = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) *

@@ -150,6 +150,9 @@ TEST_F(OfflineMapperTest, UnreadableInputsAreErrorsNotCrashes) {
   auto result = RunOfflineMapper(options);
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().find("cannot read bag"), std::string::npos) << result.error();
+  options.bag = (dir_ / "absent.bag").string();
+  EXPECT_EQ(RunOfflineMapper(options).error(), "cannot read bag '" + options.bag + "': no such file");
+  options.bag = (dir_ / "text.bag").string();
   EXPECT_FALSE(fs::exists(options.out_dir)) << "nothing is written for an unreadable bag";
 
   const std::string empty = (dir_ / "empty.bag").string();
@@ -216,6 +219,8 @@ TEST_F(OfflineMapperTest, NoUsableScanIsAnError) {
   const auto result = RunOfflineMapper(options);
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().find("no usable scan"), std::string::npos) << result.error();
+  // It says why: the scan had no odometry (the bag has no tf at all).
+  EXPECT_NE(result.error().find("(1 read, dropped: 1 no_odometry_at_stamp: "), std::string::npos) << result.error();
 }
 
 }  // namespace

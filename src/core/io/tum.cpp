@@ -79,13 +79,18 @@ TumReadResult ReadTum(std::istream& in) {
   std::size_t number = 0;
   while (std::getline(in, line)) {
     ++number;
+    // A '#' starts a comment, on a line of its own or after a pose (evo and the TUM tools write
+    // header comments; hand-edited files annotate poses).
+    const std::size_t hash = line.find('#');
+    const bool commented = hash != std::string::npos;
+    if (commented) line.erase(hash);
     const std::vector<std::string_view> fields = SplitFields(line);
-    if (fields.empty()) {
-      ++result.blank_lines;
+    if (fields.empty() && commented) {
+      ++result.comment_lines;
       continue;
     }
-    if (fields.front().front() == '#') {
-      ++result.comment_lines;
+    if (fields.empty()) {
+      ++result.blank_lines;
       continue;
     }
     const auto report = [&](const std::string& what) {
