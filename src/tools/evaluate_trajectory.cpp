@@ -5,6 +5,7 @@
 #include "sar_slam/core/io/text_fields.h"
 #include "sar_slam/core/io/tum.h"
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
     } else if (arg == "-h" || arg == "--help") {
       std::cout << kUsage;
       return 0;
+    } else if (arg.rfind("--", 0) == 0) {
+      std::cerr << "evaluate_trajectory: unknown option '" << arg << "'\n" << kUsage;
+      return 2;
     } else {
       files.push_back(arg);
     }
@@ -36,6 +40,15 @@ int main(int argc, char** argv) {
   if (files.size() != 2) {
     std::cerr << kUsage;
     return 2;
+  }
+  for (const std::string& file : files) {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(file, ec);
+    if (!exists || std::filesystem::is_directory(file, ec)) {  // a pipe or <(...) is fine
+      std::cerr << "evaluate_trajectory: " << file << ": " << (exists ? "a folder, not a trajectory file" : "no such file")
+                << "\n";
+      return 1;
+    }
   }
   sar_slam::core::TumReadResult ref, est;
   try {
