@@ -279,8 +279,7 @@ class Validator {
     if (last != last_translation_.end()) {
       const auto& [last_stamp, x, y] = last->second;
       const double step = std::hypot(t.x - x, t.y - y);
-      if (step > std::max(core::kMaxOdometryStep, core::kMaxOdometrySpeed * std::abs(stamp - last_stamp)) &&
-          state.jumps++ < kMaxListed) {
+      if (core::IsOdometryJump(step, std::abs(stamp - last_stamp)) && state.jumps++ < kMaxListed) {
         Warn(state.summary.topic, edge + " jumps " + Plain(step) + " m at " + Seconds(stamp) + " (from " +
                                       Seconds(last_stamp) + "): the mappers drop the scans there as odometry_jump");
       }

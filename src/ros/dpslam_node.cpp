@@ -167,11 +167,13 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   core::ScanVerdict verdict;
   std::size_t first_beam_count = 0;
   double last_used_stamp = 0.0;
+  core::BeamCounts beams;
   {
     std::lock_guard<std::mutex> lock(gate_mutex_);
     verdict = gate_.Check(input.scan);
     first_beam_count = gate_.beam_count();
     last_used_stamp = gate_.last_stamp();
+    beams = gate_.beam_counts();
   }
   if (verdict != core::ScanVerdict::kAccepted) {
     std::ostringstream detail;
@@ -233,7 +235,6 @@ void DpSlamNode::OnScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     return;
   }
   input.laser_mount = *mount.pose;
-  const core::BeamCounts beams = core::CountBeams(input.scan);
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     stats_.beams += beams;

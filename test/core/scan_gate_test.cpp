@@ -61,10 +61,13 @@ TEST(ScanGate, AScanWithoutAUsableBeamIsDropped) {
   EXPECT_EQ(counts.usable(), 0u);
   EXPECT_EQ(gate.Check(blind), ScanVerdict::kNoUsableBeams);
   EXPECT_EQ(gate.beam_count(), 30u);  // its header was fine
+  EXPECT_EQ(gate.beam_counts().invalid, 10u);  // the counts Check made, for the caller to report
+  EXPECT_EQ(gate.beam_counts().too_close, 20u);
   LaserScan open = blind;
   open.ranges[4] = std::numeric_limits<float>::infinity();  // nothing within range_max there
   EXPECT_EQ(CountBeams(open).no_return, 1u);
   EXPECT_EQ(gate.Check(open), ScanVerdict::kAccepted);
+  EXPECT_EQ(gate.beam_counts().no_return, 1u);
 }
 
 TEST(ScanGate, NamesItsVerdictsAsTheOfflineStatsDo) {

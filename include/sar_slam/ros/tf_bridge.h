@@ -19,8 +19,8 @@
 #include <tf2_ros/buffer.h>
 
 #include <array>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>

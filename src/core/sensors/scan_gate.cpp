@@ -1,7 +1,5 @@
 #include "sar_slam/core/sensors/scan_gate.h"
 
-#include <algorithm>
-
 namespace sar_slam::core {
 
 const char* ToString(ScanVerdict verdict) {
@@ -17,10 +15,12 @@ const char* ToString(ScanVerdict verdict) {
 }
 
 ScanVerdict ScanGate::Check(const LaserScan& scan) {
+  beam_counts_ = BeamCounts();
   if (!ValidateScan(scan).empty()) return ScanVerdict::kInvalidHeader;
   if (beam_count_ == 0) beam_count_ = scan.ranges.size();
   if (scan.ranges.size() != beam_count_) return ScanVerdict::kBeamCountChanged;
-  if (CountBeams(scan).usable() == 0) return ScanVerdict::kNoUsableBeams;
+  beam_counts_ = CountBeams(scan);
+  if (beam_counts_.usable() == 0) return ScanVerdict::kNoUsableBeams;
   if (used_ && scan.stamp <= last_stamp_) return ScanVerdict::kStampNotIncreasing;
   return ScanVerdict::kAccepted;
 }
@@ -29,7 +29,7 @@ ScanVerdict ScanGate::CheckOdometry(double stamp, const Pose2D& measured, Pose2D
   *corrected = correction_ * measured;
   if (!used_) return ScanVerdict::kAccepted;
   const double step = (corrected->translation() - last_odom_.translation()).norm();
-  if (step <= std::max(kMaxOdometryStep, kMaxOdometrySpeed * (stamp - last_stamp_))) return ScanVerdict::kAccepted;
+  if (!IsOdometryJump(step, stamp - last_stamp_)) return ScanVerdict::kAccepted;
   last_jump_ = step;
   correction_ = last_odom_ * measured.inverse();
   *corrected = last_odom_;

@@ -14,6 +14,7 @@
 #include "sar_slam/core/geometry/pose2d.h"
 #include "sar_slam/core/sensors/laser_scan.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -39,12 +40,20 @@ const char* ToString(ScanVerdict verdict);
 /// under 2 m/s. The step alone decides below the speed's share: a log's stamps can be jittery.
 constexpr double kMaxOdometryStep = 5.0;
 constexpr double kMaxOdometrySpeed = 5.0;
+/// Whether an odometry step of `step` m over `seconds` is a jump by those limits (ScanGate and
+/// bag_validate both judge with it).
+inline bool IsOdometryJump(double step, double seconds) {
+  return step > std::max(kMaxOdometryStep, kMaxOdometrySpeed * seconds);
+}
 
 class ScanGate {
  public:
   /// The verdict on `scan`. The first scan with a usable header fixes the beam count (it is kept
   /// even when the scan is dropped later for another reason, e.g. missing tf).
   ScanVerdict Check(const LaserScan& scan);
+  /// The beams of the scan Check last counted by kind (CountBeams; empty for a scan refused before
+  /// that), so a caller need not count them again.
+  const BeamCounts& beam_counts() const { return beam_counts_; }
   /// The verdict on the odometry `measured` (odom -> base_link) at a scan of `stamp` that passed
   /// Check. *corrected receives the pose to map with: `measured` behind the correction that
   /// bridges the jumps so far (identity until the first). On a jump (kOdometryJump) the scan is to
@@ -73,6 +82,7 @@ class ScanGate {
 
  private:
   std::size_t beam_count_ = 0;
+  BeamCounts beam_counts_;
   double last_stamp_ = 0.0;
   Pose2D last_odom_;
   Pose2D correction_;
